@@ -1,0 +1,45 @@
+//! Aerodynamic acceleration of a trimmed, bank-to-steer vehicle.
+//!
+//! Drag opposes the planet-relative velocity; lift is perpendicular to it, in the vertical
+//! plane at zero bank ("full lift up"), and bank rotates it about the relative velocity.
+//! Sign: a positive bank turns lift to the right of the relative velocity
+//! (n_side = v x r / |v x r|, towards -north when flying east), the aircraft convention.
+//! D/m = q/beta, L/m = (L/D) q/beta (thesis eq. 2.34-2.36).
+
+use crate::vec3::V3;
+use wide::f64x4;
+
+/// Aerodynamic acceleration in km/s^2. `v_rel` km/s, `r` km, `drag_accel_m_s2` = q/beta.
+#[inline(always)]
+pub fn acceleration(
+    r: V3,
+    v_rel: V3,
+    inv_v: f64x4,
+    drag_accel_m_s2: f64x4,
+    lift_to_drag: f64x4,
+    cos_bank: f64x4,
+    sin_bank: f64x4,
+) -> V3 {
+    let vhat = v_rel.scale(inv_v);
+    let s = v_rel.cross(r);
+    // |v x r| vanishes only for vertical flight, excluded by the entry checks; the floor keeps
+    // such a lane finite for one evaluation so that it fails cleanly instead of poisoning output.
+    let inv_s = f64x4::ONE / s.norm().max(f64x4::splat(1e-300));
+    let n_side = s.scale(inv_s);
+    let n_up = n_side.cross(vhat);
+    let d_km = drag_accel_m_s2 * f64x4::splat(1e-3);
+    let l_km = d_km * lift_to_drag;
+    let lc = l_km * cos_bank;
+    let ls = l_km * sin_bank;
+    V3::new(
+        lc.mul_add(n_up.x, ls.mul_add(n_side.x, -d_km * vhat.x)),
+        lc.mul_add(n_up.y, ls.mul_add(n_side.y, -d_km * vhat.y)),
+        lc.mul_add(n_up.z, ls.mul_add(n_side.z, -d_km * vhat.z)),
+    )
+}
+
+/// Sensed aerodynamic load in g: (q/beta) sqrt(1 + (L/D)^2) / g0.
+#[inline(always)]
+pub fn g_load(drag_accel_m_s2: f64x4, lift_to_drag: f64x4, g0_m_s2: f64) -> f64x4 {
+    drag_accel_m_s2 * lift_to_drag.mul_add(lift_to_drag, f64x4::ONE).sqrt() / f64x4::splat(g0_m_s2)
+}

@@ -1,0 +1,162 @@
+//! 3-DOF equations of motion in the inertial frame over a rotating, oblate planet.
+//!
+//! State: inertial position r (km), inertial velocity v (km/s), heat load Q (J/cm^2).
+//! dr/dt = v;  dv/dt = g_J2(r) + a_aero(r, v - omega x r);  dQ/dt = q_dot (W/cm^2).
+//! The atmosphere co-rotates, so aerodynamics see v_rel = v - omega x r. An inertial
+//! Cartesian state has no singularity and needs no trigonometry per evaluation; the
+//! spherical (Vinh) form of the thesis lives in the tests as the independent check.
+
+use crate::aero;
+use crate::atmosphere::DensityModel;
+use crate::gravity;
+use crate::heating::HeatingModel;
+use crate::planet::Planet;
+use crate::vec3::V3;
+use wide::f64x4;
+
+/// Four lanes of state.
+#[derive(Clone, Copy, Debug)]
+pub struct State {
+    pub r: V3,
+    pub v: V3,
+    pub heat_load_j_cm2: f64x4,
+}
+
+/// Time derivative of [`State`].
+pub type Derivative = State;
+
+impl State {
+    #[inline(always)]
+    pub fn add_scaled(self, d: &Derivative, h: f64x4) -> State {
+        State {
+            r: self.r.add_scaled(d.r, h),
+            v: self.v.add_scaled(d.v, h),
+            heat_load_j_cm2: d.heat_load_j_cm2.mul_add(h, self.heat_load_j_cm2),
+        }
+    }
+    #[inline(always)]
+    pub fn select(mask: f64x4, a: &State, b: &State) -> State {
+        State {
+            r: V3::select(mask, a.r, b.r),
+            v: V3::select(mask, a.v, b.v),
+            heat_load_j_cm2: mask.select(a.heat_load_j_cm2, b.heat_load_j_cm2),
+        }
+    }
+    /// Lanes whose seven components are all finite.
+    #[inline(always)]
+    pub fn finite_mask(&self) -> f64x4 {
+        self.r.x.is_finite()
+            & self.r.y.is_finite()
+            & self.r.z.is_finite()
+            & self.v.x.is_finite()
+            & self.v.y.is_finite()
+            & self.v.z.is_finite()
+            & self.heat_load_j_cm2.is_finite()
+    }
+}
+
+/// Per-lane vehicle and command parameters (constant over one integration step).
+#[derive(Clone, Copy, Debug)]
+pub struct LaneParams {
+    /// 1 / ballistic coefficient, m^2/kg.
+    pub inv_beta_m2_kg: f64x4,
+    pub lift_to_drag: f64x4,
+    pub cos_bank: f64x4,
+    pub sin_bank: f64x4,
+    /// Multiplies the model density (truth dispersions, robustness cases).
+    pub density_scale: f64x4,
+    /// See [`HeatingModel::coefficient`].
+    pub heat_coeff: f64x4,
+}
+
+/// Everything shared by all lanes of a run.
+#[derive(Clone, Copy, Debug)]
+pub struct Dynamics<'a, A: DensityModel> {
+    pub planet: Planet,
+    pub atmosphere: &'a A,
+    /// `false` = vacuum: no density, no aerodynamics, no heating.
+    pub atmosphere_enabled: bool,
+    pub heating: HeatingModel,
+}
+
+/// Flight quantities at a state, for events, peaks and output.
+#[derive(Clone, Copy, Debug)]
+pub struct Diagnostics {
+    pub radius_km: f64x4,
+    pub altitude_km: f64x4,
+    pub speed_relative_km_s: f64x4,
+    pub density_kg_m3: f64x4,
+    pub dynamic_pressure_pa: f64x4,
+    /// q / beta, m/s^2
+    pub drag_accel_m_s2: f64x4,
+    pub heat_flux_w_cm2: f64x4,
+}
+
+impl<A: DensityModel> Dynamics<'_, A> {
+    #[inline(always)]
+    fn omega(&self) -> f64x4 {
+        f64x4::splat(self.planet.omega_rad_s)
+    }
+
+    /// Planet-relative velocity v - omega x r (omega along +z).
+    #[inline(always)]
+    pub fn relative_velocity(&self, s: &State) -> V3 {
+        let w = self.omega();
+        V3::new(w.mul_add(s.r.y, s.v.x), (-w).mul_add(s.r.x, s.v.y), s.v.z)
+    }
+
+    #[inline(always)]
+    fn air(&self, p: &LaneParams, radius_km: f64x4, v_rel: V3) -> (f64x4, Diagnostics) {
+        let altitude_km = radius_km - f64x4::splat(self.planet.radius_km);
+        let speed = v_rel.norm();
+        let rho = if self.atmosphere_enabled {
+            self.atmosphere.density_kg_m3(altitude_km) * p.density_scale
+        } else {
+            f64x4::ZERO
+        };
+        let v_m_s = speed * f64x4::splat(1000.0);
+        let q_pa = f64x4::HALF * rho * v_m_s * v_m_s;
+        let drag = q_pa * p.inv_beta_m2_kg;
+        let heat = self.heating.heat_flux_w_cm2(p.heat_coeff, rho, speed);
+        (
+            speed,
+            Diagnostics {
+                radius_km,
+                altitude_km,
+                speed_relative_km_s: speed,
+                density_kg_m3: rho,
+                dynamic_pressure_pa: q_pa,
+                drag_accel_m_s2: drag,
+                heat_flux_w_cm2: heat,
+            },
+        )
+    }
+
+    /// The state derivative for four lanes.
+    #[inline(always)]
+    pub fn derivative(&self, s: &State, p: &LaneParams) -> Derivative {
+        self.derivative_with_diagnostics(s, p).0
+    }
+
+    /// The derivative and the flight quantities at `s` (shared arithmetic, no extra cost).
+    #[inline(always)]
+    pub fn derivative_with_diagnostics(&self, s: &State, p: &LaneParams) -> (Derivative, Diagnostics) {
+        let r2 = s.r.norm2();
+        let radius = r2.sqrt();
+        let inv_r = f64x4::ONE / radius;
+        let g = gravity::acceleration(&self.planet, s.r, inv_r);
+        let v_rel = self.relative_velocity(s);
+        let (speed, d) = self.air(p, radius, v_rel);
+        let inv_v = f64x4::ONE / speed.max(f64x4::splat(1e-300));
+        let a = aero::acceleration(s.r, v_rel, inv_v, d.drag_accel_m_s2, p.lift_to_drag, p.cos_bank, p.sin_bank);
+        (Derivative { r: s.v, v: g + a, heat_load_j_cm2: d.heat_flux_w_cm2 }, d)
+    }
+
+    /// Flight quantities (no derivative), same arithmetic as [`Self::derivative`].
+    #[inline(always)]
+    pub fn diagnostics(&self, s: &State, p: &LaneParams) -> Diagnostics {
+        let radius = s.r.norm2().sqrt();
+        let v_rel = self.relative_velocity(s);
+        self.air(p, radius, v_rel).1
+    }
+}

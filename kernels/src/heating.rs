@@ -1,0 +1,52 @@
+//! Stagnation-point convective heating, W/cm^2, from density (kg/m^3) and planet-relative
+//! speed (km/s). Each lane carries a precomputed coefficient (it folds in the nose radius),
+//! so the hot path is `coeff * sqrt(rho) * V^n`.
+
+use wide::f64x4;
+
+/// Metres per foot (exact, international foot).
+pub const M_PER_FT: f64 = 0.3048;
+/// 1 Btu/(ft^2 s) in W/cm^2 (thesis section 2.6; 1055.05585 J / 929.0304 cm^2).
+pub const BTU_FT2_S_TO_W_CM2: f64 = 1.134893179;
+/// Sea-level reference density of the Fuhry correlation, kg/m^3 (thesis eq. 2.44).
+pub const FUHRY_RHO_SL_KG_M3: f64 = 1.225;
+/// Fuhry's constant, Btu/ft^2/s * sqrt(ft) (thesis eq. 2.44, Fuhry 1988).
+pub const FUHRY_K_BTU: f64 = 865.0;
+/// Fuhry's speed normalisation, ft/s (thesis eq. 2.44).
+pub const FUHRY_V_REF_FT_S: f64 = 10_000.0;
+/// Sutton-Graves constant for Mars (CO2) atmosphere, kg^0.5/m (SI: W/m^2 with rho kg/m^3,
+/// Rn m, V m/s): Sutton & Graves 1971, the value AMAT uses for Mars.
+pub const SUTTON_GRAVES_MARS_K_SI: f64 = 1.9027e-4;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HeatingModel {
+    /// q = 865 / sqrt(Rn_ft) sqrt(rho/rho_SL) (V_ft_s / 1e4)^3.5  [Btu/ft^2/s]
+    Fuhry,
+    /// q = k sqrt(rho / Rn) V^3  [W/m^2]
+    SuttonGraves,
+}
+
+impl HeatingModel {
+    /// Per-lane coefficient such that q_w_cm2 = coeff * sqrt(rho) * V_km_s^n.
+    pub fn coefficient(self, nose_radius_m: f64) -> f64 {
+        match self {
+            HeatingModel::Fuhry => {
+                let rn_ft = nose_radius_m / M_PER_FT;
+                let v_scale = (1000.0 / M_PER_FT / FUHRY_V_REF_FT_S).powf(3.5);
+                FUHRY_K_BTU / rn_ft.sqrt() / FUHRY_RHO_SL_KG_M3.sqrt() * v_scale * BTU_FT2_S_TO_W_CM2
+            }
+            HeatingModel::SuttonGraves => SUTTON_GRAVES_MARS_K_SI / nose_radius_m.sqrt() * 1.0e9 / 1.0e4,
+        }
+    }
+
+    /// Heat flux in W/cm^2.
+    #[inline(always)]
+    pub fn heat_flux_w_cm2(self, coeff: f64x4, rho: f64x4, v_km_s: f64x4) -> f64x4 {
+        let v3 = v_km_s * v_km_s * v_km_s;
+        let base = coeff * rho.sqrt() * v3;
+        match self {
+            HeatingModel::Fuhry => base * v_km_s.sqrt(),
+            HeatingModel::SuttonGraves => base,
+        }
+    }
+}

@@ -1,0 +1,30 @@
+//! Lane math for aerocap: every function works on four independent cases at once
+//! (`wide::f64x4`). Nothing here does I/O or allocates on the hot path.
+//!
+//! Conventions (all modules):
+//! - Frame: Mars-centred inertial (MCI), z along the spin axis, x through the prime
+//!   meridian at t = 0. The planet and its atmosphere rotate about +z at `omega_rad_s`.
+//! - Units: km, km/s, s; density kg/m^3; heat flux W/cm^2; heat load J/cm^2 inside the
+//!   state (reported as kJ/cm^2 by the app).
+//! - Lanes never mix: no operation reads another lane, so a case's bits do not depend
+//!   on which lane or group it runs in.
+
+pub mod aero;
+pub mod atmosphere;
+pub mod eom;
+pub mod gravity;
+pub mod heating;
+pub mod planet;
+pub mod rk4;
+pub mod vec3;
+
+pub use wide::f64x4;
+
+/// Number of cases one SIMD group advances per instruction.
+pub const LANES: usize = 4;
+
+pub use atmosphere::{AtmosphereError, AtmosphereModel, Cospar, DensityModel, ExponentialBand, TabulatedAtmosphere};
+pub use eom::{Derivative, Diagnostics, Dynamics, LaneParams, State};
+pub use heating::HeatingModel;
+pub use planet::Planet;
+pub use vec3::V3;

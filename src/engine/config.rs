@@ -1,0 +1,146 @@
+//! What all lanes of a run share, built from a validated scenario.
+
+use crate::scenario::{AtmosphereKind, HeatingKind, Scenario};
+use aerocap_kernels::{AtmosphereError, AtmosphereModel, Cospar, ExponentialBand, HeatingModel, Planet, TabulatedAtmosphere};
+use serde::Deserialize;
+use thiserror::Error;
+
+/// Standard gravity, m/s^2 (CGPM 1901): g-load normalisation and the rocket equation.
+pub const G0_M_S2: f64 = 9.80665;
+
+/// The thesis's COSPAR coefficients (data file, embedded).
+pub const COSPAR_THESIS_TOML: &str = include_str!("../../data/atmosphere/cospar_thesis.toml");
+
+#[derive(Debug, Error)]
+pub enum RunConfigError {
+    #[error("{0}")]
+    Atmosphere(#[from] AtmosphereError),
+    #[error("atmosphere.table_file = {path}: {message}")]
+    Table { path: String, message: String },
+    #[error("data/atmosphere/cospar_thesis.toml: {0}")]
+    CosparData(String),
+}
+
+#[derive(Debug, Clone)]
+pub struct RunConfig {
+    pub planet: Planet,
+    pub atmosphere: AtmosphereModel,
+    pub atmosphere_enabled: bool,
+    pub heating: HeatingModel,
+    pub step_s: f64,
+    pub max_time_s: f64,
+    pub stop_at_exit: bool,
+    pub lanes_per_group: usize,
+    /// 0 = all cores.
+    pub threads: usize,
+    pub target_apoapsis_altitude_km: f64,
+    pub target_periapsis_altitude_km: f64,
+    pub apoapsis_tolerance_km: f64,
+    pub target_inclination_deg: f64,
+    pub max_g_load: f64,
+    pub max_heat_flux_w_cm2: f64,
+    pub max_heat_load_kj_cm2: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CosparFile {
+    band: Vec<BandFile>,
+}
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BandFile {
+    min_altitude_km: f64,
+    reference_altitude_km: f64,
+    reference_density_kg_m3: f64,
+    scale_height_coeffs: [f64; 4],
+}
+
+/// The thesis COSPAR model with the given interface altitude.
+pub fn cospar_thesis(interface_altitude_km: f64) -> Result<Cospar, RunConfigError> {
+    let f: CosparFile = toml::from_str(COSPAR_THESIS_TOML).map_err(|e| RunConfigError::CosparData(e.to_string()))?;
+    let bands = f
+        .band
+        .into_iter()
+        .map(|b| ExponentialBand {
+            min_altitude_km: b.min_altitude_km,
+            reference_altitude_km: b.reference_altitude_km,
+            reference_density_kg_m3: b.reference_density_kg_m3,
+            scale_height_coeffs: b.scale_height_coeffs,
+        })
+        .collect();
+    Ok(Cospar::try_new(bands, interface_altitude_km)?)
+}
+
+/// Parse a density table: CSV with a header naming `altitude_km,density_kg_m3` and
+/// optionally `temperature_k`, `speed_of_sound_m_s`; `#` starts a comment line.
+pub fn parse_table_csv(text: &str, interface_altitude_km: f64) -> Result<TabulatedAtmosphere, String> {
+    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with('#'));
+    let header: Vec<String> = lines.next().ok_or("empty file")?.split(',').map(|s| s.trim().to_string()).collect();
+    let col = |name: &str| header.iter().position(|h| h == name);
+    let ia = col("altitude_km").ok_or("header must name altitude_km")?;
+    let id = col("density_kg_m3").ok_or("header must name density_kg_m3")?;
+    let (it, is) = (col("temperature_k"), col("speed_of_sound_m_s"));
+    let (mut alt, mut rho, mut temp, mut sos) = (vec![], vec![], vec![], vec![]);
+    for (n, line) in lines.enumerate() {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let get = |i: usize| -> Result<f64, String> {
+            cells.get(i).ok_or(format!("data row {}: missing column {}", n + 1, header[i]))?.parse::<f64>().map_err(|e| format!("data row {}: {}: {e}", n + 1, header[i]))
+        };
+        alt.push(get(ia)?);
+        rho.push(get(id)?);
+        if let Some(i) = it {
+            temp.push(get(i)?);
+        }
+        if let Some(i) = is {
+            sos.push(get(i)?);
+        }
+    }
+    TabulatedAtmosphere::try_new(alt, rho, it.map(|_| temp), is.map(|_| sos), interface_altitude_km).map_err(|e| e.to_string())
+}
+
+impl RunConfig {
+    pub fn from_scenario(s: &Scenario) -> Result<RunConfig, RunConfigError> {
+        let planet = Planet {
+            radius_km: s.planet.radius_km,
+            mu_km3_s2: s.planet.mu_km3_s2,
+            omega_rad_s: s.planet.rotation_rate_rad_s,
+            j2: s.planet.j2,
+        };
+        let iface = s.atmosphere.interface_altitude_km;
+        let atmosphere = match s.atmosphere.model {
+            AtmosphereKind::Cospar => AtmosphereModel::Cospar(cospar_thesis(iface)?),
+            AtmosphereKind::Table => {
+                let path = s.atmosphere.table_file.clone();
+                let text = std::fs::read_to_string(&path).map_err(|e| RunConfigError::Table { path: path.clone(), message: e.to_string() })?;
+                AtmosphereModel::Table(parse_table_csv(&text, iface).map_err(|message| RunConfigError::Table { path, message })?)
+            }
+        };
+        Ok(RunConfig {
+            planet,
+            atmosphere,
+            atmosphere_enabled: s.atmosphere.enabled,
+            heating: match s.heating.model {
+                HeatingKind::Fuhry => HeatingModel::Fuhry,
+                HeatingKind::SuttonGraves => HeatingModel::SuttonGraves,
+            },
+            step_s: s.sim.step_s,
+            max_time_s: s.sim.max_time_s,
+            stop_at_exit: s.sim.stop_at_exit,
+            lanes_per_group: s.sim.lanes_per_group as usize,
+            threads: s.sim.threads as usize,
+            target_apoapsis_altitude_km: s.target.apoapsis_altitude_km,
+            target_periapsis_altitude_km: s.target.periapsis_altitude_km,
+            apoapsis_tolerance_km: s.target.apoapsis_tolerance_km,
+            target_inclination_deg: s.target.inclination_deg,
+            max_g_load: s.constraints.max_g_load,
+            max_heat_flux_w_cm2: s.constraints.max_heat_flux_w_cm2,
+            max_heat_load_kj_cm2: s.constraints.max_heat_load_kj_cm2,
+        })
+    }
+
+    pub fn interface_altitude_km(&self) -> f64 {
+        use aerocap_kernels::DensityModel;
+        self.atmosphere.interface_altitude_km()
+    }
+}

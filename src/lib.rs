@@ -1,0 +1,16 @@
+//! aerocap: a lockstep struct-of-arrays aerocapture engine.
+//!
+//! Data flow: scenario TOML -> [`scenario::Scenario`] (validated) -> [`engine::RunConfig`] +
+//! [`engine::CaseSpec`]s -> [`engine::run_batch`] (lane groups of `wide::f64x4` kernels from
+//! `aerocap-kernels`, rayon over groups) -> [`engine::Summary`] per case (+ optional
+//! trajectory) -> JSON / Parquet ([`output`]). See ARCHITECTURE.md.
+
+pub mod budget;
+pub mod engine;
+pub mod frames;
+pub mod orbit;
+pub mod output;
+pub mod scenario;
+pub mod simulate;
+
+pub use aerocap_kernels as kernels;

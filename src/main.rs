@@ -1,0 +1,175 @@
+//! aerocap command line. Input errors print one line naming the field and exit with 2.
+
+use aerocap::budget;
+use aerocap::engine::{run_batch_with_stats, BatchStats, RunConfig};
+use aerocap::output::{render_summary, standard_metadata, write_trajectory};
+use aerocap::scenario::{self, Scenario, DEFAULT_SCENARIO_TOML};
+use aerocap::simulate::{case_from_scenario, simulate};
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "aerocap", version, about = "Lockstep SoA aerocapture engine (Mars, J2, COSPAR, bank-angle guidance)")]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Args, Clone)]
+struct ScenarioArgs {
+    /// Scenario TOML merged over the embedded default (thesis baseline).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Override one key, `section.key=value`; repeatable.
+    #[arg(long = "set", value_name = "K=V")]
+    sets: Vec<String>,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Print the effective scenario as TOML (the embedded default unless overridden).
+    Scenario {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// Print the embedded default file verbatim, with its comments and sources.
+        #[arg(long)]
+        raw: bool,
+    },
+    /// Fly the scenario's case and print its summary.
+    Simulate {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// Write DIR/trajectory.parquet (every step).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print exactly one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The thesis's propulsive comparison (sections 4.6-4.7) from scenario inputs.
+    Budget {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Throughput: fly N open-loop cases spread around the scenario entry, print cases/s.
+    Throughput {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        #[arg(long, default_value_t = 10_000)]
+        cases: usize,
+        /// Flight-path angles spread uniformly over nominal +- this, deg.
+        #[arg(long, default_value_t = 0.5)]
+        fpa_spread_deg: f64,
+        /// Entry speeds spread uniformly over nominal +- this, km/s.
+        #[arg(long, default_value_t = 0.05)]
+        speed_spread_km_s: f64,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn load(sc: &ScenarioArgs) -> Result<Scenario, String> {
+    scenario::load(sc.scenario.as_deref(), &sc.sets).map_err(|e| e.to_string())
+}
+
+fn command_line() -> String {
+    std::env::args().collect::<Vec<_>>().join(" ")
+}
+
+fn print_stats(label: &str, st: &BatchStats) {
+    eprintln!(
+        "{label}: {} case(s) in {:.3} s on {} thread(s) = {:.1} cases/s; {} lane-steps, lane utilisation {:.1} % ({} of 4 lanes per group)",
+        st.cases,
+        st.wall_s,
+        st.threads,
+        st.cases_per_s(),
+        st.lane_steps,
+        100.0 * st.lane_utilization(),
+        st.lanes_per_group
+    );
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.cmd {
+        Cmd::Scenario { sc, raw } => {
+            if raw {
+                print!("{DEFAULT_SCENARIO_TOML}");
+            } else {
+                print!("{}", load(&sc)?.to_toml());
+            }
+        }
+        Cmd::Simulate { sc, out, json } => {
+            let s = load(&sc)?;
+            let (o, st) = simulate(&s, out.is_some()).map_err(|e| e.to_string())?;
+            if let (Some(dir), Some(tr)) = (&out, &o.trajectory) {
+                let path = dir.join("trajectory.parquet");
+                write_trajectory(&path, tr, &standard_metadata(&s.to_toml(), &command_line())).map_err(|e| e.to_string())?;
+                eprintln!("wrote {} ({} rows)", path.display(), tr.rows.len());
+            }
+            if json {
+                println!("{}", serde_json::to_string(&o.summary).map_err(|e| e.to_string())?);
+            } else {
+                print!("{}", render_summary(&o.summary));
+            }
+            print_stats("simulate", &st);
+        }
+        Cmd::Budget { sc, json } => {
+            let b = budget::budget(&load(&sc)?);
+            if json {
+                println!("{}", serde_json::to_string(&b).map_err(|e| e.to_string())?);
+            } else {
+                print!("{}", budget::render(&b));
+            }
+        }
+        Cmd::Throughput { sc, cases, fpa_spread_deg, speed_spread_km_s, json } => {
+            if cases == 0 {
+                return Err("--cases = 0: allowed range 1 or more".into());
+            }
+            let base = load(&sc)?;
+            let cfg = RunConfig::from_scenario(&base).map_err(|e| e.to_string())?;
+            let specs = aerocap::simulate::spread_cases(&base, &cfg, cases, fpa_spread_deg, speed_spread_km_s).map_err(|e| e.to_string())?;
+            let _ = case_from_scenario; // the nominal case is the centre of the spread
+            let (outs, st) = run_batch_with_stats(&cfg, &specs);
+            let mut counts = std::collections::BTreeMap::new();
+            for o in &outs {
+                *counts.entry(o.summary.outcome.as_str()).or_insert(0usize) += 1;
+            }
+            if json {
+                let v = serde_json::json!({
+                    "cases": st.cases, "threads": st.threads, "wall_s": st.wall_s,
+                    "cases_per_s": st.cases_per_s(), "lanes_per_group": st.lanes_per_group,
+                    "lane_steps": st.lane_steps, "group_steps": st.group_steps,
+                    "lane_utilization": st.lane_utilization(),
+                    "rk4_lane_steps_per_s": st.lane_steps as f64 / st.wall_s,
+                    "outcomes": counts,
+                });
+                println!("{v}");
+            } else {
+                println!("outcomes: {counts:?}");
+                println!(
+                    "{:.1} trajectories/s, {:.3e} RK4 lane-steps/s ({} threads, {} lanes per group, target-cpu x86-64-v3)",
+                    st.cases_per_s(),
+                    st.lane_steps as f64 / st.wall_s,
+                    st.threads,
+                    st.lanes_per_group
+                );
+            }
+            print_stats("throughput", &st);
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", e.replace('\n', " "));
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,8 @@
+//! Two-body orbit quantities (point mass; J2 is ignored after exit, a documented
+//! approximation) and the post-capture manoeuvre budget.
+
+mod dv;
+mod kepler;
+
+pub use dv::{post_capture_dv, plane_change_dv_km_s, PostCaptureDv};
+pub use kepler::Elements;

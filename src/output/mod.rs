@@ -1,0 +1,18 @@
+//! Output: Parquet datasets (atomic: temporary name, then rename) and readable summaries.
+
+mod parquet_file;
+mod summary_text;
+mod trajectory;
+
+pub use parquet_file::{write_parquet_atomic, Column, OutputError};
+pub use summary_text::render_summary;
+pub use trajectory::{trajectory_columns, write_trajectory};
+
+/// Key-value metadata every aerocap Parquet file carries.
+pub fn standard_metadata(scenario_toml: &str, command_line: &str) -> Vec<(String, String)> {
+    vec![
+        ("aerocap.version".into(), env!("CARGO_PKG_VERSION").into()),
+        ("aerocap.scenario_toml".into(), scenario_toml.into()),
+        ("aerocap.command_line".into(), command_line.into()),
+    ]
+}

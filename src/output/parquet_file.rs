@@ -1,0 +1,84 @@
+use arrow::array::{ArrayRef, BooleanArray, Float64Array, StringArray, UInt64Array};
+use arrow::datatypes::{DataType, Field, Schema};
+use arrow::record_batch::RecordBatch;
+use parquet::arrow::ArrowWriter;
+use parquet::basic::Compression;
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterProperties;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum OutputError {
+    #[error("{path}: {message}")]
+    Io { path: String, message: String },
+    #[error("{path}: parquet: {message}")]
+    Parquet { path: String, message: String },
+}
+
+/// One named column. `Option` values become nulls.
+pub enum Column {
+    F64(&'static str, Vec<Option<f64>>),
+    U64(&'static str, Vec<u64>),
+    Bool(&'static str, Vec<bool>),
+    Str(&'static str, Vec<String>),
+}
+
+impl Column {
+    fn field(&self) -> Field {
+        match self {
+            Column::F64(n, _) => Field::new(*n, DataType::Float64, true),
+            Column::U64(n, _) => Field::new(*n, DataType::UInt64, false),
+            Column::Bool(n, _) => Field::new(*n, DataType::Boolean, false),
+            Column::Str(n, _) => Field::new(*n, DataType::Utf8, false),
+        }
+    }
+    fn array(self) -> ArrayRef {
+        match self {
+            Column::F64(_, v) => Arc::new(Float64Array::from(v)),
+            Column::U64(_, v) => Arc::new(UInt64Array::from(v)),
+            Column::Bool(_, v) => Arc::new(BooleanArray::from(v)),
+            Column::Str(_, v) => Arc::new(StringArray::from(v)),
+        }
+    }
+}
+
+fn tmp_path(path: &Path) -> PathBuf {
+    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    name.push(format!(".tmp-{}", std::process::id()));
+    path.with_file_name(name)
+}
+
+/// Write `columns` as one Parquet file with key-value `metadata`, atomically: the data goes
+/// to `<path>.tmp-<pid>` and is renamed over `path` only once complete.
+pub fn write_parquet_atomic(path: &Path, columns: Vec<Column>, metadata: &[(String, String)]) -> Result<(), OutputError> {
+    let p = path.display().to_string();
+    let io = |e: std::io::Error| OutputError::Io { path: p.clone(), message: e.to_string() };
+    let pq = |e: parquet::errors::ParquetError| OutputError::Parquet { path: p.clone(), message: e.to_string() };
+    let fields: Vec<Field> = columns.iter().map(Column::field).collect();
+    let schema = Arc::new(Schema::new(fields));
+    let arrays: Vec<ArrayRef> = columns.into_iter().map(Column::array).collect();
+    let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| OutputError::Parquet { path: p.clone(), message: e.to_string() })?;
+    let kv = metadata.iter().map(|(k, v)| KeyValue::new(k.clone(), v.clone())).collect();
+    let props = WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .set_key_value_metadata(Some(kv))
+        .build();
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(io)?;
+    }
+    let tmp = tmp_path(path);
+    let result = (|| {
+        let file = std::fs::File::create(&tmp).map_err(io)?;
+        let mut w = ArrowWriter::try_new(file, schema, Some(props)).map_err(pq)?;
+        w.write(&batch).map_err(pq)?;
+        let file = w.into_inner().map_err(pq)?;
+        file.sync_all().map_err(io)?;
+        std::fs::rename(&tmp, path).map_err(io)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}

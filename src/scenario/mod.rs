@@ -1,0 +1,172 @@
+//! Scenario file: TOML, units in every key name, defaults = the thesis baseline embedded in
+//! the binary (`data/scenarios/default.toml`). A user file is merged over the defaults, then
+//! `--set section.key=value` overrides are applied, then the whole is checked (unknown keys,
+//! types, ranges). Every error names the field, its value and the allowed range.
+
+mod error;
+mod load;
+mod validate;
+
+pub use error::ScenarioError;
+pub use load::{apply_override, load, parse_with_overrides, DEFAULT_SCENARIO_TOML};
+pub use validate::validate;
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    pub entry: Entry,
+    pub planet: PlanetCfg,
+    pub atmosphere: AtmosphereCfg,
+    pub vehicle: Vehicle,
+    pub heating: HeatingCfg,
+    pub guidance: GuidanceCfg,
+    pub target: Target,
+    pub constraints: Constraints,
+    pub sim: Sim,
+    pub budget: BudgetCfg,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EntryFrame {
+    Inertial,
+    Relative,
+    Thesis,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Entry {
+    pub frame: EntryFrame,
+    pub altitude_km: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertial_speed_km_s: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub relative_speed_km_s: Option<f64>,
+    pub flight_path_angle_deg: f64,
+    pub heading_deg: f64,
+    pub latitude_deg: f64,
+    pub longitude_deg: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanetCfg {
+    pub radius_km: f64,
+    pub mu_km3_s2: f64,
+    pub rotation_rate_rad_s: f64,
+    pub j2: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AtmosphereKind {
+    Cospar,
+    Table,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AtmosphereCfg {
+    pub enabled: bool,
+    pub model: AtmosphereKind,
+    pub table_file: String,
+    pub interface_altitude_km: f64,
+    pub density_scale: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vehicle {
+    pub mass_kg: f64,
+    pub reference_area_m2: f64,
+    pub ballistic_coefficient_kg_m2: f64,
+    pub lift_to_drag: f64,
+    pub nose_radius_m: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum HeatingKind {
+    Fuhry,
+    SuttonGraves,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeatingCfg {
+    pub model: HeatingKind,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GuidanceMode {
+    ConstantBank,
+    BankSchedule,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GuidanceCfg {
+    pub mode: GuidanceMode,
+    pub constant_bank_deg: f64,
+    pub bank_schedule_time_s: Vec<f64>,
+    pub bank_schedule_deg: Vec<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Target {
+    pub apoapsis_altitude_km: f64,
+    pub periapsis_altitude_km: f64,
+    pub apoapsis_tolerance_km: f64,
+    pub inclination_deg: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Constraints {
+    pub max_g_load: f64,
+    pub max_heat_flux_w_cm2: f64,
+    pub max_heat_load_kj_cm2: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sim {
+    pub step_s: f64,
+    pub max_time_s: f64,
+    pub stop_at_exit: bool,
+    pub lanes_per_group: u32,
+    pub threads: u32,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BudgetCfg {
+    pub earth_mu_km3_s2: f64,
+    pub earth_radius_km: f64,
+    pub earth_parking_altitude_km: f64,
+    pub earth_v_infinity_km_s: f64,
+    pub mars_v_infinity_km_s: f64,
+    pub isp_s: f64,
+    pub exit_apoapsis_altitude_km: f64,
+    pub exit_apoapsis_speed_km_s: f64,
+    pub lateral_dv_km_s: f64,
+    pub plane_change_inclinations_deg: Vec<f64>,
+    pub time_to_final_orbit_s: f64,
+}
+
+impl Scenario {
+    /// The embedded thesis baseline.
+    pub fn default_thesis() -> Scenario {
+        parse_with_overrides(None, &[]).expect("embedded default scenario is valid")
+    }
+
+    /// The scenario as TOML (for `aerocap scenario` and Parquet metadata).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_else(|e| format!("# scenario could not be serialised: {e}\n"))
+    }
+}

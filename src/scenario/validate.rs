@@ -1,0 +1,143 @@
+//! Range checks. Each names the field, the value and the allowed range.
+
+use super::{AtmosphereKind, EntryFrame, GuidanceMode, Scenario, ScenarioError};
+
+struct Check;
+
+impl Check {
+    /// Finite and inside (lo, hi) with the given openness.
+    fn range(field: &str, v: f64, lo: f64, hi: f64, lo_open: bool, hi_open: bool, unit: &str) -> Result<(), ScenarioError> {
+        let lo_ok = if lo_open { v > lo } else { v >= lo };
+        let hi_ok = if hi_open { v < hi } else { v <= hi };
+        if v.is_finite() && lo_ok && hi_ok {
+            return Ok(());
+        }
+        let fmt = |x: f64| if x.is_infinite() { if x > 0.0 { "inf".to_string() } else { "-inf".to_string() } } else { format!("{x}") };
+        let allowed = format!(
+            "{}{}, {}{}{}{}",
+            if lo_open { "(" } else { "[" },
+            fmt(lo),
+            fmt(hi),
+            if hi_open { ")" } else { "]" },
+            if unit.is_empty() { "" } else { " " },
+            unit
+        );
+        Err(ScenarioError::range(field, v, &allowed))
+    }
+    fn positive(field: &str, v: f64, unit: &str) -> Result<(), ScenarioError> {
+        Self::range(field, v, 0.0, f64::INFINITY, true, true, unit)
+    }
+    fn finite(field: &str, v: f64, unit: &str) -> Result<(), ScenarioError> {
+        Self::range(field, v, f64::NEG_INFINITY, f64::INFINITY, true, true, unit)
+    }
+}
+
+pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
+    let inf = f64::INFINITY;
+    // planet first: other checks depend on it
+    let p = &s.planet;
+    Check::positive("planet.radius_km", p.radius_km, "km")?;
+    Check::positive("planet.mu_km3_s2", p.mu_km3_s2, "km^3/s^2")?;
+    Check::range("planet.rotation_rate_rad_s", p.rotation_rate_rad_s, -1e-2, 1e-2, false, false, "rad/s")?;
+    Check::range("planet.j2", p.j2, -0.1, 0.1, false, false, "")?;
+
+    let a = &s.atmosphere;
+    Check::positive("atmosphere.interface_altitude_km", a.interface_altitude_km, "km")?;
+    Check::range("atmosphere.density_scale", a.density_scale, 0.0, 100.0, false, false, "")?;
+    if a.model == AtmosphereKind::Table && a.table_file.trim().is_empty() {
+        return Err(ScenarioError::range("atmosphere.table_file", "\"\"", "a CSV file path when atmosphere.model = \"table\""));
+    }
+
+    let e = &s.entry;
+    let top = if a.enabled { a.interface_altitude_km } else { inf };
+    if a.enabled {
+        Check::range("entry.altitude_km", e.altitude_km, 0.0, top, true, false, "km (above the surface, at or below atmosphere.interface_altitude_km)")?;
+    } else {
+        Check::positive("entry.altitude_km", e.altitude_km, "km (above the surface)")?;
+    }
+    match e.frame {
+        EntryFrame::Relative => match e.relative_speed_km_s {
+            Some(v) => Check::range("entry.relative_speed_km_s", v, 0.0, 100.0, true, false, "km/s")?,
+            None => return Err(ScenarioError::range("entry.relative_speed_km_s", "missing", "(0, 100] km/s, required when entry.frame = \"relative\"")),
+        },
+        EntryFrame::Inertial | EntryFrame::Thesis => match e.inertial_speed_km_s {
+            Some(v) => Check::range("entry.inertial_speed_km_s", v, 0.0, 100.0, true, false, "km/s")?,
+            None => return Err(ScenarioError::range("entry.inertial_speed_km_s", "missing", "(0, 100] km/s, required when entry.frame is \"inertial\" or \"thesis\"")),
+        },
+    }
+    Check::range("entry.flight_path_angle_deg", e.flight_path_angle_deg, -90.0, 90.0, true, true, "deg")?;
+    Check::finite("entry.heading_deg", e.heading_deg, "deg")?;
+    Check::range("entry.latitude_deg", e.latitude_deg, -90.0, 90.0, true, true, "deg")?;
+    Check::finite("entry.longitude_deg", e.longitude_deg, "deg")?;
+
+    let v = &s.vehicle;
+    Check::positive("vehicle.mass_kg", v.mass_kg, "kg")?;
+    Check::positive("vehicle.reference_area_m2", v.reference_area_m2, "m^2")?;
+    Check::positive("vehicle.ballistic_coefficient_kg_m2", v.ballistic_coefficient_kg_m2, "kg/m^2")?;
+    Check::range("vehicle.lift_to_drag", v.lift_to_drag, 0.0, 10.0, false, false, "")?;
+    Check::positive("vehicle.nose_radius_m", v.nose_radius_m, "m")?;
+
+    let g = &s.guidance;
+    Check::range("guidance.constant_bank_deg", g.constant_bank_deg, -180.0, 180.0, false, false, "deg")?;
+    if g.mode == GuidanceMode::BankSchedule {
+        let n = g.bank_schedule_time_s.len();
+        if n == 0 || n != g.bank_schedule_deg.len() {
+            return Err(ScenarioError::range(
+                "guidance.bank_schedule_deg",
+                format!("{} values for {} times", g.bank_schedule_deg.len(), n),
+                "one bank per time, at least one",
+            ));
+        }
+        for (i, t) in g.bank_schedule_time_s.iter().enumerate() {
+            let lo = if i == 0 { 0.0 } else { g.bank_schedule_time_s[i - 1] };
+            Check::range(&format!("guidance.bank_schedule_time_s[{i}]"), *t, lo, inf, i > 0, true, "s (increasing from 0)")?;
+            if i == 0 && *t != 0.0 {
+                return Err(ScenarioError::range("guidance.bank_schedule_time_s[0]", t, "0 s (the schedule starts at entry)"));
+            }
+        }
+        for (i, b) in g.bank_schedule_deg.iter().enumerate() {
+            Check::range(&format!("guidance.bank_schedule_deg[{i}]"), *b, -180.0, 180.0, false, false, "deg")?;
+        }
+    }
+
+    let t = &s.target;
+    Check::positive("target.periapsis_altitude_km", t.periapsis_altitude_km, "km")?;
+    Check::range("target.apoapsis_altitude_km", t.apoapsis_altitude_km, t.periapsis_altitude_km, inf, false, true, "km (>= target.periapsis_altitude_km)")?;
+    Check::positive("target.apoapsis_tolerance_km", t.apoapsis_tolerance_km, "km")?;
+    Check::range("target.inclination_deg", t.inclination_deg, 0.0, 180.0, false, false, "deg")?;
+
+    let c = &s.constraints;
+    Check::positive("constraints.max_g_load", c.max_g_load, "g")?;
+    Check::positive("constraints.max_heat_flux_w_cm2", c.max_heat_flux_w_cm2, "W/cm^2")?;
+    Check::positive("constraints.max_heat_load_kj_cm2", c.max_heat_load_kj_cm2, "kJ/cm^2")?;
+
+    let m = &s.sim;
+    Check::positive("sim.max_time_s", m.max_time_s, "s")?;
+    Check::range("sim.max_time_s", m.max_time_s, 0.0, 1.0e7, true, false, "s")?;
+    Check::range("sim.step_s", m.step_s, 0.0, m.max_time_s, true, false, "s (at most sim.max_time_s)")?;
+    if m.max_time_s / m.step_s > 1.0e8 {
+        return Err(ScenarioError::range("sim.step_s", m.step_s, "at least sim.max_time_s / 1e8"));
+    }
+    if !(1..=4).contains(&m.lanes_per_group) {
+        return Err(ScenarioError::range("sim.lanes_per_group", m.lanes_per_group, "1 to 4"));
+    }
+    if m.threads > 1024 {
+        return Err(ScenarioError::range("sim.threads", m.threads, "0 (all cores) to 1024"));
+    }
+
+    let b = &s.budget;
+    Check::positive("budget.earth_mu_km3_s2", b.earth_mu_km3_s2, "km^3/s^2")?;
+    Check::positive("budget.earth_radius_km", b.earth_radius_km, "km")?;
+    Check::range("budget.earth_parking_altitude_km", b.earth_parking_altitude_km, 0.0, inf, false, true, "km")?;
+    Check::range("budget.earth_v_infinity_km_s", b.earth_v_infinity_km_s, 0.0, inf, false, true, "km/s")?;
+    Check::range("budget.mars_v_infinity_km_s", b.mars_v_infinity_km_s, 0.0, inf, false, true, "km/s")?;
+    Check::positive("budget.isp_s", b.isp_s, "s")?;
+    Check::finite("budget.exit_apoapsis_altitude_km", b.exit_apoapsis_altitude_km, "km")?;
+    Check::positive("budget.exit_apoapsis_speed_km_s", b.exit_apoapsis_speed_km_s, "km/s")?;
+    Check::range("budget.lateral_dv_km_s", b.lateral_dv_km_s, 0.0, inf, false, true, "km/s")?;
+    for (i, x) in b.plane_change_inclinations_deg.iter().enumerate() {
+        Check::range(&format!("budget.plane_change_inclinations_deg[{i}]"), *x, 0.0, 180.0, false, false, "deg")?;
+    }
+    Check::range("budget.time_to_final_orbit_s", b.time_to_final_orbit_s, 0.0, inf, false, true, "s")?;
+    Ok(())
+}
