@@ -1,0 +1,220 @@
+//! Kernel unit tests against analytic and published values.
+
+use aerocap_kernels::heating::*;
+use aerocap_kernels::*;
+
+/// COSPAR coefficients of thesis Table 2.2 with the signs recovered in READING.md
+/// (the app reads the same numbers from data/atmosphere/cospar_thesis.toml).
+fn cospar() -> Cospar {
+    Cospar::try_new(
+        vec![
+            ExponentialBand {
+                min_altitude_km: -1e9,
+                reference_altitude_km: 0.0,
+                reference_density_kg_m3: 0.0156,
+                scale_height_coeffs: [10.8301848, 0.0790101, -0.0036160, 0.0000347],
+            },
+            ExponentialBand {
+                min_altitude_km: 50.0,
+                reference_altitude_km: 50.0,
+                reference_density_kg_m3: 0.000108,
+                scale_height_coeffs: [10.5642821, -0.0506220, 0.0001290, 0.0000009],
+            },
+        ],
+        131.1,
+    )
+    .unwrap()
+}
+
+fn mars() -> Planet {
+    Planet { radius_km: 3396.2, mu_km3_s2: 4.28282804e4, omega_rad_s: 7.088218127e-5, j2: 0.00196045 }
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    ((a - b) / b).abs()
+}
+
+#[test]
+fn validation_cospar_published_points() {
+    let m = cospar();
+    // Table 2.2 reference density at the surface.
+    assert!(rel(m.density_scalar_kg_m3(0.0), 0.0156) < 1e-15);
+    // READING.md: rho(50-) = 1.093e-4 (continuity with the next band's 1.08e-4).
+    let below = m.density_scalar_kg_m3(50.0 - 1e-9);
+    assert!(rel(below, 1.093e-4) < 5e-3, "rho(50-) = {below}");
+    assert!(rel(m.density_scalar_kg_m3(50.0), 1.08e-4) < 1e-15);
+    // READING.md: rho(80 km) = 2.3e-6, rho(100 km) = 1.6e-7 kg/m^3 (two digits).
+    assert!(rel(m.density_scalar_kg_m3(80.0), 2.3e-6) < 0.03, "{}", m.density_scalar_kg_m3(80.0));
+    assert!(rel(m.density_scalar_kg_m3(100.0), 1.6e-7) < 0.04, "{}", m.density_scalar_kg_m3(100.0));
+    // Zero above the interface, positive just below.
+    assert_eq!(m.density_scalar_kg_m3(131.1 + 1e-9), 0.0);
+    assert!(m.density_scalar_kg_m3(131.1) > 0.0);
+}
+
+#[test]
+fn validation_cospar_simd_matches_scalar_formula() {
+    // The lane kernel against eq. 2.6-2.7 evaluated in plain f64 with std exp.
+    let m = cospar();
+    for i in 0..1311 {
+        let h = i as f64 * 0.1;
+        let b = if h >= 50.0 { &m.bands()[1] } else { &m.bands()[0] };
+        let expect = b.reference_density_kg_m3 * (-(h - b.reference_altitude_km) / b.scale_height_km(h)).exp();
+        let lanes = m.density_kg_m3(f64x4::new([h, 0.0, h, 120.0])).to_array();
+        assert!(rel(lanes[0], expect) < 1e-14, "h = {h}: {} vs {expect}", lanes[0]);
+        assert_eq!(lanes[0].to_bits(), lanes[2].to_bits());
+    }
+}
+
+#[test]
+fn validation_table_exponential_is_exact() {
+    // Log-linear interpolation reproduces an exponential layer exactly.
+    let (rho0, hs) = (0.02, 11.1);
+    let alt: Vec<f64> = (0..=30).map(|i| i as f64 * 5.0).collect();
+    let rho: Vec<f64> = alt.iter().map(|h| rho0 * (-h / hs).exp()).collect();
+    let temp: Vec<f64> = alt.iter().map(|h| 210.0 - 0.5 * h).collect();
+    let t = TabulatedAtmosphere::try_new(alt, rho, Some(temp), None, 131.1).unwrap();
+    for i in 0..1300 {
+        let h = i as f64 * 0.1 + 0.037;
+        let expect = rho0 * (-h / hs).exp();
+        assert!(rel(t.density_scalar_kg_m3(h), expect) < 1e-12, "h = {h}");
+        assert!((t.temperature_k(h).unwrap() - (210.0 - 0.5 * h)).abs() < 1e-10);
+    }
+    // Extrapolation below the first row follows the first segment.
+    assert!(rel(t.density_at(-2.0), rho0 * (2.0f64 / hs).exp()) < 1e-12);
+    assert_eq!(t.density_scalar_kg_m3(131.2), 0.0);
+    assert!(t.speed_of_sound_m_s(10.0).is_none());
+}
+
+#[test]
+fn validation_table_rejects_bad_rows() {
+    let e = TabulatedAtmosphere::try_new(vec![0.0, 0.0], vec![1.0, 0.5], None, None, 131.1).unwrap_err();
+    assert!(e.to_string().contains("row 2"), "{e}");
+    let e = TabulatedAtmosphere::try_new(vec![0.0, 1.0], vec![1.0, -0.5], None, None, 131.1).unwrap_err();
+    assert!(e.to_string().contains("density_kg_m3 = -0.5"), "{e}");
+}
+
+#[test]
+fn validation_j2_acceleration_is_minus_gradient_of_potential() {
+    let p = mars();
+    let pts = [[3500.0, 200.0, 900.0], [-2000.0, 3100.0, -1500.0], [100.0, -50.0, 3600.0], [6792.4, 0.0, 0.0]];
+    for r in pts {
+        let a = gravity::acceleration_scalar(&p, r);
+        let h = 1e-2; // km; central differences: truncation ~ (h/r)^2, round-off ~ 1e-11 relative
+        let an = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+        for k in 0..3 {
+            let (mut rp, mut rm) = (r, r);
+            rp[k] += h;
+            rm[k] -= h;
+            let grad = (gravity::potential(&p, rp) - gravity::potential(&p, rm)) / (2.0 * h);
+            assert!(((a[k] + grad) / an).abs() < 1e-9, "r = {r:?} axis {k}: a = {} -dU = {}", a[k], -grad);
+        }
+    }
+}
+
+#[test]
+fn validation_point_mass_gravity() {
+    let p = Planet { j2: 0.0, ..mars() };
+    let r = [0.0, 0.0, 3527.3];
+    let a = gravity::acceleration_scalar(&p, r);
+    assert!(rel(-a[2], p.mu_km3_s2 / (3527.3f64 * 3527.3)) < 1e-15);
+    // J2 on: at the equator the radial pull is mu/r^2 (1 + 1.5 J2 (R/r)^2), at the pole (1 - 3 J2 (R/r)^2).
+    let p = mars();
+    let r_eq = 4000.0f64;
+    let f = 1.5 * p.j2 * (p.radius_km / r_eq).powi(2);
+    let a = gravity::acceleration_scalar(&p, [r_eq, 0.0, 0.0]);
+    assert!(rel(-a[0], p.mu_km3_s2 / r_eq.powi(2) * (1.0 + f)) < 1e-14);
+    let a = gravity::acceleration_scalar(&p, [0.0, 0.0, r_eq]);
+    assert!(rel(-a[2], p.mu_km3_s2 / r_eq.powi(2) * (1.0 - 2.0 * f)) < 1e-14);
+}
+
+#[test]
+fn validation_fuhry_heating_by_hand() {
+    // Thesis eq. 2.44 evaluated in its own units: rho = 2e-4 kg/m^3, V = 5.5 km/s, Rn = 1.125 m.
+    let (rho, v_km_s, rn_m) = (2e-4f64, 5.5f64, 1.125f64);
+    let rn_ft = rn_m / 0.3048;
+    let v_ft_s = v_km_s * 1000.0 / 0.3048;
+    let q_btu = 865.0 / rn_ft.sqrt() * (rho / 1.225).sqrt() * (v_ft_s / 10000.0).powf(3.5);
+    let expect = q_btu * 1.134893179;
+    let m = HeatingModel::Fuhry;
+    let got = m.heat_flux_w_cm2(f64x4::splat(m.coefficient(rn_m)), f64x4::splat(rho), f64x4::splat(v_km_s)).to_array()[0];
+    assert!(rel(got, expect) < 1e-13, "{got} vs {expect}");
+    // Sutton-Graves: q = k sqrt(rho/Rn) V^3 (SI) in W/m^2 -> /1e4.
+    let sg = HeatingModel::SuttonGraves;
+    let expect = 1.9027e-4 * (rho / rn_m).sqrt() * (v_km_s * 1000.0).powi(3) / 1e4;
+    let got = sg.heat_flux_w_cm2(f64x4::splat(sg.coefficient(rn_m)), f64x4::splat(rho), f64x4::splat(v_km_s)).to_array()[0];
+    assert!(rel(got, expect) < 1e-13);
+}
+
+#[test]
+fn validation_fuhry_vs_sutton_graves_ratio() {
+    // READING.md: Fuhry runs 4-38 % hotter than Mars Sutton-Graves over 4-7 km/s.
+    let ratio = |v: f64| {
+        let f = HeatingModel::Fuhry;
+        let s = HeatingModel::SuttonGraves;
+        let q = |m: HeatingModel| m.heat_flux_w_cm2(f64x4::splat(m.coefficient(1.125)), f64x4::splat(1e-4), f64x4::splat(v)).to_array()[0];
+        q(f) / q(s)
+    };
+    assert!((ratio(4.0) - 1.04).abs() < 0.01, "{}", ratio(4.0));
+    assert!((ratio(7.0) - 1.38).abs() < 0.01, "{}", ratio(7.0));
+}
+
+#[test]
+fn validation_aerodynamic_forces_geometry() {
+    // Flying east at the equator, level: v_rel along +y at r along +x.
+    let r = V3::splat([3500.0, 0.0, 0.0]);
+    let v = V3::splat([0.0, 5.0, 0.0]);
+    let q_over_beta = 2.0; // m/s^2
+    let ld = 1.5;
+    let acc = |bank_deg: f64| {
+        let b = f64x4::splat(bank_deg.to_radians());
+        let (s, c) = (f64x4::new(b.to_array().map(f64::sin)), f64x4::new(b.to_array().map(f64::cos)));
+        aero::acceleration(r, v, f64x4::splat(0.2), f64x4::splat(q_over_beta), f64x4::splat(ld), c, s).lane(0)
+    };
+    let a0 = acc(0.0); // full lift up: lift along +x (up), drag along -y
+    assert!((a0[0] - ld * q_over_beta * 1e-3).abs() < 1e-15);
+    assert!((a0[1] + q_over_beta * 1e-3).abs() < 1e-15);
+    assert!(a0[2].abs() < 1e-15);
+    let a90 = acc(90.0); // positive bank: lift to the right of east = south (-z)
+    assert!((a90[2] + ld * q_over_beta * 1e-3).abs() < 1e-15 && a90[0].abs() < 1e-15);
+    let a180 = acc(180.0); // full lift down
+    assert!((a180[0] + ld * q_over_beta * 1e-3).abs() < 1e-15);
+    // Load: (q/beta) sqrt(1 + LD^2) / g0.
+    let g = aero::g_load(f64x4::splat(9.80665), f64x4::splat(0.75), 9.80665).to_array()[0];
+    assert!((g - 1.25).abs() < 1e-15);
+}
+
+#[test]
+fn validation_rk4_is_fourth_order_on_a_kepler_orbit() {
+    // Vacuum, point mass: integrate a quarter of an eccentric orbit at two steps; the error
+    // against the analytic Kepler solution must fall by ~2^4 = 16 when the step halves.
+    let p = Planet { j2: 0.0, omega_rad_s: 0.0, ..mars() };
+    let atm = cospar();
+    let dy = eom::Dynamics { planet: p, atmosphere: &atm, atmosphere_enabled: false, heating: HeatingModel::Fuhry };
+    let params = LaneParams {
+        inv_beta_m2_kg: f64x4::splat(1e-3),
+        lift_to_drag: f64x4::ZERO,
+        cos_bank: f64x4::ONE,
+        sin_bank: f64x4::ZERO,
+        density_scale: f64x4::ONE,
+        heat_coeff: f64x4::ZERO,
+    };
+    let rp = 2.0 * p.radius_km;
+    let ra = 3.0 * rp;
+    let a = 0.5 * (rp + ra);
+    let vp = (p.mu_km3_s2 * (2.0 / rp - 1.0 / a)).sqrt();
+    let period = 2.0 * std::f64::consts::PI * (a.powi(3) / p.mu_km3_s2).sqrt();
+    let err = |h: f64| {
+        let mut y = State { r: V3::splat([rp, 0.0, 0.0]), v: V3::splat([0.0, vp, 0.0]), heat_load_j_cm2: f64x4::ZERO };
+        let n = (period / 2.0 / h).round() as usize;
+        let hh = period / 2.0 / n as f64;
+        for _ in 0..n {
+            y = rk4::step(&dy, &y, &params, f64x4::splat(hh));
+        }
+        // After half a period the vehicle is at apoapsis: (-ra, 0, 0).
+        let r = y.r.lane(0);
+        ((r[0] + ra).powi(2) + r[1].powi(2)).sqrt()
+    };
+    let (e1, e2) = (err(40.0), err(20.0));
+    let order = (e1 / e2).log2();
+    assert!((order - 4.0).abs() < 0.3, "observed order {order} (errors {e1} km, {e2} km)");
+}

@@ -1,0 +1,21 @@
+//! The one integration-test binary (one link step for the whole suite).
+//! `validation_*`: against a published or independent reference; `regression_*`: pinned.
+
+#[path = "suite/common.rs"]
+mod common;
+#[path = "suite/validation_budget.rs"]
+mod validation_budget;
+#[path = "suite/validation_dynamics.rs"]
+mod validation_dynamics;
+#[path = "suite/validation_frames.rs"]
+mod validation_frames;
+#[path = "suite/validation_kepler.rs"]
+mod validation_kepler;
+#[path = "suite/lanes.rs"]
+mod lanes;
+#[path = "suite/inputs.rs"]
+mod inputs;
+#[path = "suite/cli.rs"]
+mod cli;
+#[path = "suite/regression.rs"]
+mod regression;
