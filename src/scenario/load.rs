@@ -90,7 +90,7 @@ fn deserialize(table: toml::Table) -> Result<Scenario, ScenarioError> {
     let value = toml::Value::Table(table);
     serde_path_to_error::deserialize::<_, Scenario>(value).map_err(|e| {
         let path = e.path().to_string();
-        let msg = e.inner().to_string();
+        let msg = e.inner().to_string().lines().next().unwrap_or("").trim().to_string();
         if let Some(rest) = msg.strip_prefix("unknown field `") {
             let (name, allowed) = rest.split_once('`').unwrap_or((rest, ""));
             let allowed = allowed.trim_start_matches(", expected ").trim_start_matches("one of ").replace('`', "");

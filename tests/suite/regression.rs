@@ -1,1 +1,26 @@
-// placeholder
+//! Pinned values of the embedded default (open-loop 70.75 deg bank). These are this
+//! engine's own numbers, pinned tight to catch any unintended change; a deliberate physics
+//! change updates them in the same commit.
+
+use crate::common::*;
+
+fn pin(name: &str, got: f64, pinned: f64) {
+    assert!(rel(got, pinned) < 1e-9, "{name}: {got} vs pinned {pinned}");
+}
+
+#[test]
+fn regression_default_scenario_open_loop() {
+    let s = run(&scenario(&[]), false).summary;
+    assert_eq!(s.outcome, aerocap::engine::Outcome::TargetMatch);
+    pin("apoapsis_altitude_km", s.apoapsis_altitude_km.unwrap(), PIN_APO);
+    pin("exit_time_s", s.exit_time_s.unwrap(), PIN_EXIT);
+    pin("peak_g_load", s.peak_g_load, PIN_G);
+    pin("heat_load_kj_cm2", s.heat_load_kj_cm2, PIN_Q);
+    pin("min_altitude_km", s.min_altitude_km, PIN_MIN);
+}
+
+const PIN_APO: f64 = 496.0823343064535;
+const PIN_EXIT: f64 = 370.70582435042354;
+const PIN_G: f64 = 8.320520222878043;
+const PIN_Q: f64 = 10.790637738320397;
+const PIN_MIN: f64 = 14.5558886548406;
