@@ -48,3 +48,30 @@ fn validation_entry_frames_at_the_baseline() {
     assert!((sph.latitude_deg + 20.0).abs() < 1e-9 && (sph.longitude_deg - 40.0).abs() < 1e-9);
     assert!((sph.altitude_km - 131.1).abs() < 1e-9);
 }
+
+#[test]
+fn validation_table_atmosphere_through_the_engine() {
+    // A CSV table sampled from the COSPAR model every 0.25 km (log-linear in between) flies
+    // the default pass to within 0.5 km of apoapsis of the analytic model; a table with a
+    // typo is rejected naming the file.
+    use aerocap::kernels::DensityModel;
+    let s = scenario(&[]);
+    let cfg = config(&s);
+    let mut csv = String::from("# sampled from data/atmosphere/cospar_thesis.toml\naltitude_km,density_kg_m3\n");
+    for i in 0..=(131.1f64 / 0.25) as usize + 1 {
+        let h = (i as f64 * 0.25).min(131.1);
+        csv.push_str(&format!("{h},{:e}\n", cfg.atmosphere.density_scalar_kg_m3(h)));
+    }
+    let dir = std::env::temp_dir().join(format!("aerocap-table-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("cospar.csv");
+    std::fs::write(&path, csv).unwrap();
+    let table = scenario(&["atmosphere.model=table", &format!("atmosphere.table_file=\"{}\"", path.display())]);
+    let a = run(&s, false).summary.apoapsis_altitude_km.unwrap();
+    let b = run(&table, false).summary.apoapsis_altitude_km.unwrap();
+    assert!((a - b).abs() < 0.5, "analytic {a} km vs table {b} km");
+    std::fs::write(&path, "altitude_km,density_kg_m3\n0,0.0156\n10,x\n").unwrap();
+    let e = aerocap::engine::RunConfig::from_scenario(&table).unwrap_err().to_string();
+    assert!(e.contains("atmosphere.table_file") && e.contains("data row 2"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
