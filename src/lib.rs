@@ -8,6 +8,7 @@
 pub mod budget;
 pub mod engine;
 pub mod frames;
+pub mod guidance;
 pub mod orbit;
 pub mod output;
 pub mod scenario;

@@ -13,6 +13,7 @@ pub fn bank_program(s: &Scenario) -> BankProgram {
             time_s: Arc::from(s.guidance.bank_schedule_time_s.clone()),
             bank_rad: s.guidance.bank_schedule_deg.iter().map(|b| b.to_radians()).collect::<Vec<_>>().into(),
         },
+        GuidanceMode::Predguid => BankProgram::PredGuid,
     }
 }
 
@@ -27,6 +28,8 @@ pub fn case_from_scenario(s: &Scenario, cfg: &RunConfig, record: bool) -> CaseSp
         density_scale: s.atmosphere.density_scale,
         nose_radius_m: s.vehicle.nose_radius_m,
         bank: bank_program(s),
+        nominal_ballistic_coefficient_kg_m2: s.vehicle.ballistic_coefficient_kg_m2,
+        nominal_lift_to_drag: s.vehicle.lift_to_drag,
         record,
     }
 }

@@ -152,6 +152,16 @@ impl<A: DensityModel> Dynamics<'_, A> {
         (Derivative { r: s.v, v: g + a, heat_load_j_cm2: d.heat_flux_w_cm2 }, d)
     }
 
+    /// The aerodynamic acceleration alone (what an accelerometer senses), km/s^2.
+    #[inline(always)]
+    pub fn aero_acceleration(&self, s: &State, p: &LaneParams) -> (V3, Diagnostics) {
+        let radius = s.r.norm2().sqrt();
+        let v_rel = self.relative_velocity(s);
+        let (speed, d) = self.air(p, radius, v_rel);
+        let inv_v = f64x4::ONE / speed.max(f64x4::splat(1e-300));
+        (aero::acceleration(s.r, v_rel, inv_v, d.drag_accel_m_s2, p.lift_to_drag, p.cos_bank, p.sin_bank), d)
+    }
+
     /// Flight quantities (no derivative), same arithmetic as [`Self::derivative`].
     #[inline(always)]
     pub fn diagnostics(&self, s: &State, p: &LaneParams) -> Diagnostics {

@@ -8,6 +8,8 @@ pub enum BankProgram {
     Constant { bank_rad: f64 },
     /// Piecewise-constant: `bank_rad[i]` from `time_s[i]` until `time_s[i + 1]`.
     Schedule { time_s: Arc<[f64]>, bank_rad: Arc<[f64]> },
+    /// Closed loop: PredGuid with the run's `RunConfig::predguid` constants.
+    PredGuid,
 }
 
 impl BankProgram {
@@ -19,10 +21,12 @@ impl BankProgram {
                 let k = time_s.partition_point(|&x| x <= t_s);
                 bank_rad[k.max(1) - 1]
             }
+            BankProgram::PredGuid => f64::NAN, // set by the guidance state machine
         }
     }
-    pub fn is_constant(&self) -> bool {
-        matches!(self, BankProgram::Constant { .. })
+    /// Open-loop programs that change with time.
+    pub fn is_schedule(&self) -> bool {
+        matches!(self, BankProgram::Schedule { .. })
     }
 }
 
@@ -37,6 +41,9 @@ pub struct CaseSpec {
     pub density_scale: f64,
     pub nose_radius_m: f64,
     pub bank: BankProgram,
+    /// What guidance believes (the truth above may be dispersed): ballistic coefficient and L/D.
+    pub nominal_ballistic_coefficient_kg_m2: f64,
+    pub nominal_lift_to_drag: f64,
     /// Keep every step's state for output.
     pub record: bool,
 }

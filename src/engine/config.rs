@@ -1,6 +1,7 @@
 //! What all lanes of a run share, built from a validated scenario.
 
-use crate::scenario::{AtmosphereKind, HeatingKind, Scenario};
+use crate::guidance::predguid::PredGuidParams;
+use crate::scenario::{AtmosphereKind, GuidanceMode, HeatingKind, Scenario};
 use aerocap_kernels::{AtmosphereError, AtmosphereModel, Cospar, ExponentialBand, HeatingModel, Planet, TabulatedAtmosphere};
 use serde::Deserialize;
 use thiserror::Error;
@@ -40,6 +41,8 @@ pub struct RunConfig {
     pub max_g_load: f64,
     pub max_heat_flux_w_cm2: f64,
     pub max_heat_load_kj_cm2: f64,
+    /// PredGuid constants when `guidance.mode = "predguid"`.
+    pub predguid: Option<PredGuidParams>,
 }
 
 #[derive(Deserialize)]
@@ -136,6 +139,7 @@ impl RunConfig {
             max_g_load: s.constraints.max_g_load,
             max_heat_flux_w_cm2: s.constraints.max_heat_flux_w_cm2,
             max_heat_load_kj_cm2: s.constraints.max_heat_load_kj_cm2,
+            predguid: (s.guidance.mode == GuidanceMode::Predguid).then(|| PredGuidParams::from_scenario(s)),
         })
     }
 

@@ -1,12 +1,14 @@
 //! One lane group: four SIMD lanes stepped in lockstep, refilled from a queue of cases.
 
-use super::case::CaseSpec;
+use super::case::{BankProgram, CaseSpec};
+use crate::guidance::predguid::{predictor, LaneGuidance, Nav, PredGuidParams, Request};
+use glam::DVec3;
 use super::config::{RunConfig, G0_M_S2};
 use super::events;
 use super::record::{LaneSample, Trajectory};
 use super::summary::{summarize, LaneEnd, LaneStatus};
 use super::CaseOutput;
-use aerocap_kernels::{aero, f64x4, rk4, Diagnostics, Dynamics, LaneParams, State, LANES, V3};
+use aerocap_kernels::{aero, f64x4, rk4, DensityModel, Diagnostics, Dynamics, LaneParams, State, LANES, V3};
 
 /// Counters for throughput reports.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -17,6 +19,11 @@ pub struct GroupCounters {
     pub lane_steps: u64,
     /// Derivative evaluations of the whole group (4 per RK4 step).
     pub group_derivative_evals: u64,
+    /// Predictor RK4 steps of the whole group, and summed over the lanes predicting.
+    pub predictor_group_steps: u64,
+    pub predictor_lane_steps: u64,
+    /// Group steps in which a lane slot waited for the refill alignment.
+    pub idle_lane_steps: u64,
 }
 
 impl GroupCounters {
@@ -24,6 +31,9 @@ impl GroupCounters {
         self.group_steps += o.group_steps;
         self.lane_steps += o.lane_steps;
         self.group_derivative_evals += o.group_derivative_evals;
+        self.predictor_group_steps += o.predictor_group_steps;
+        self.predictor_lane_steps += o.predictor_lane_steps;
+        self.idle_lane_steps += o.idle_lane_steps;
     }
 }
 
@@ -32,6 +42,7 @@ struct Slot {
     steps: u64,
     bank_rad: f64,
     trajectory: Option<Trajectory>,
+    guidance: Option<Box<LaneGuidance>>,
 }
 
 #[inline]
@@ -132,7 +143,21 @@ impl Lanes {
         self.peak_q = m.select(self.peak_q.max(d.dynamic_pressure_pa), self.peak_q);
     }
 
-    fn sample(&self, lane: usize, d: &Diagnostics, bank_rad: f64) -> LaneSample {
+    fn nav(&self, dy: &Dynamics<'_, impl DensityModel>, lane: usize, a_aero: &V3) -> Nav {
+        let r = DVec3::from(self.y.r.lane(lane));
+        let v = DVec3::from(self.y.v.lane(lane));
+        Nav {
+            t_s: get(self.t, lane),
+            r,
+            v,
+            v_rel: v - DVec3::new(0.0, 0.0, dy.planet.omega_rad_s).cross(r),
+            a_aero_km_s2: DVec3::from(a_aero.lane(lane)),
+        }
+    }
+
+    fn sample(&self, lane: usize, d: &Diagnostics, slot: &Slot, exited: bool) -> LaneSample {
+        let bank_rad = slot.bank_rad;
+        let g = slot.guidance.as_deref();
         LaneSample {
             t_s: get(self.t, lane),
             r: self.y.r.lane(lane),
@@ -144,6 +169,76 @@ impl Lanes {
             drag_accel_m_s2: get(d.drag_accel_m_s2, lane),
             lift_to_drag: get(self.p.lift_to_drag, lane),
             heat_flux_w_cm2: get(d.heat_flux_w_cm2, lane),
+            phase: g.map_or(if exited { "exit" } else { "entry" }, |g| g.phase.as_str()),
+            desired_bank_rad: g.map_or(bank_rad, |g| g.bank_sign * g.desired_bank_rad),
+            predicted_apoapsis_km: g.map_or(f64::NAN, |g| g.predicted_apoapsis_km),
+            density_bias_estimate: g.map_or(1.0, |g| g.density_bias),
+        }
+    }
+}
+
+/// One guidance pass for the lanes in `at_pass`: estimation, bank determination with all
+/// requested predictions flown together in the SIMD predictor, lateral control, command.
+fn guidance_pass<A: DensityModel>(
+    dy: &Dynamics<'_, A>,
+    pg: &PredGuidParams,
+    lanes: &mut Lanes,
+    slots: &mut [Option<Slot>; LANES],
+    cases: &[CaseSpec],
+    at_pass: [bool; LANES],
+    counters: &mut GroupCounters,
+) {
+    // Sensed aerodynamic acceleration of the truth (what an accelerometer measures).
+    let (a_aero, _) = dy.aero_acceleration(&lanes.y, &lanes.p);
+    let navs: [Option<Nav>; LANES] = std::array::from_fn(|i| at_pass[i].then(|| lanes.nav(dy, i, &a_aero)));
+    let mut req: [Request; LANES] = [Request::Done; LANES];
+    for lane in 0..LANES {
+        if let (Some(nav), Some(s)) = (navs[lane].as_ref(), slots[lane].as_mut()) {
+            if let Some(g) = s.guidance.as_mut() {
+                let h = nav.r.length() - dy.planet.radius_km;
+                let model_rho = dy.atmosphere.density_scalar_kg_m3(h);
+                req[lane] = g.begin(pg, nav, model_rho);
+            }
+        }
+    }
+    // Prediction rounds: every lane that asks flies in the same masked batch.
+    let mut pp = LaneParams { heat_coeff: f64x4::ZERO, ..lanes.p };
+    loop {
+        let asking: [bool; LANES] = std::array::from_fn(|i| matches!(req[i], Request::Predict { .. }));
+        if !asking.iter().any(|&a| a) {
+            break;
+        }
+        for lane in 0..LANES {
+            if let (Request::Predict { bank_rad }, Some(s)) = (req[lane], slots[lane].as_ref()) {
+                let g = s.guidance.as_deref().expect("predicting lane has guidance");
+                let c = &cases[s.case];
+                let (sb, cb) = bank_rad.sin_cos();
+                set(&mut pp.cos_bank, lane, cb);
+                set(&mut pp.sin_bank, lane, sb);
+                set(&mut pp.inv_beta_m2_kg, lane, 1.0 / c.nominal_ballistic_coefficient_kg_m2);
+                set(&mut pp.lift_to_drag, lane, g.lift_to_drag);
+                set(&mut pp.density_scale, lane, g.density_bias);
+            }
+        }
+        let pred = predictor::predict(dy, &lanes.y, &pp, mask_of(asking), pg.predictor_step_s, pg.predictor_max_time_s);
+        counters.predictor_group_steps += pred.group_steps;
+        counters.group_derivative_evals += 4 * pred.group_steps;
+        for lane in 0..LANES {
+            if asking[lane] {
+                counters.predictor_lane_steps += pred.steps[lane];
+                let s = slots[lane].as_mut().expect("asking lane has a slot");
+                let g = s.guidance.as_mut().expect("asking lane has guidance");
+                let nav = navs[lane].as_ref().expect("asking lane has nav");
+                req[lane] = g.on_prediction(pg, nav, pred.apoapsis_altitude_km[lane], pred.steps[lane]);
+            }
+        }
+    }
+    for lane in 0..LANES {
+        if let (Some(nav), Some(s)) = (navs[lane].as_ref(), slots[lane].as_mut()) {
+            if let Some(b) = s.guidance.as_mut().and_then(|g| g.finish(pg, nav)) {
+                s.bank_rad = b;
+                lanes.set_bank(lane, b);
+            }
         }
     }
 }
@@ -167,46 +262,81 @@ pub(crate) fn run_chunk(cfg: &RunConfig, cases: &[CaseSpec], counters: &mut Grou
     let mut slots: [Option<Slot>; LANES] = Default::default();
     let mut lanes = Lanes::idle(cfg);
     let mut next = 0usize;
+    let pg = cfg.predguid.as_ref();
+    // Closed loop: refill only every `align` group steps so that the lanes of a group reach
+    // their guidance passes, and predict, in the same group steps.
+    let align = pg.map_or(1, |p| p.refill_alignment_steps());
+    let mut group_step: u64 = 0;
 
     loop {
         // Refill free lanes; a newly loaded lane records its entry sample.
         let mut loaded = false;
+        let can_load = group_step % align == 0;
         for (lane, slot) in slots.iter_mut().enumerate().take(k) {
-            if slot.is_none() && next < cases.len() {
+            if slot.is_none() && next < cases.len() && can_load {
                 let c = &cases[next];
-                let bank = c.bank.bank_at_rad(0.0);
+                let guidance = match (&c.bank, pg) {
+                    (BankProgram::PredGuid, Some(p)) => Some(Box::new(LaneGuidance::new(
+                        p,
+                        DVec3::from(c.r0_km),
+                        DVec3::from(c.v0_km_s),
+                        c.nominal_ballistic_coefficient_kg_m2,
+                        c.nominal_lift_to_drag,
+                    ))),
+                    _ => None,
+                };
+                let bank = guidance.as_ref().map_or_else(|| c.bank.bank_at_rad(0.0), |g| g.commanded_bank_rad);
                 lanes.load(cfg, lane, c, bank);
                 *slot = Some(Slot {
                     case: next,
                     steps: 0,
                     bank_rad: bank,
                     trajectory: c.record.then(|| Trajectory::new(c.r0_km, c.v0_km_s)),
+                    guidance,
                 });
                 next += 1;
                 loaded = true;
             }
         }
-        let active_flags = std::array::from_fn(|i| slots[i].is_some());
+        group_step += 1;
+        let active_flags: [bool; LANES] = std::array::from_fn(|i| slots[i].is_some());
         if !active_flags.iter().any(|&a| a) {
+            if next < cases.len() {
+                counters.idle_lane_steps += k as u64;
+                continue; // waiting for the refill alignment
+            }
             break;
+        }
+        if next < cases.len() {
+            counters.idle_lane_steps += active_flags.iter().take(k).filter(|a| !**a).count() as u64;
         }
         let active = mask_of(active_flags);
         if loaded && slots.iter().any(|s| s.as_ref().is_some_and(|s| s.trajectory.is_some() && s.steps == 0)) {
             let d = dy.diagnostics(&lanes.y, &lanes.p);
             for (lane, slot) in slots.iter_mut().enumerate() {
                 if let Some(s) = slot.as_mut().filter(|s| s.steps == 0) {
+                    let sample = lanes.sample(lane, &d, s, false);
                     if let Some(tr) = s.trajectory.as_mut() {
-                        tr.push(cfg, &lanes.sample(lane, &d, s.bank_rad));
+                        tr.push(cfg, &sample);
                     }
                 }
             }
         }
 
+        // Closed loop: lanes at a command pass run PredGuid.
+        if let Some(p) = pg {
+            let at_pass: [bool; LANES] = std::array::from_fn(|i| {
+                slots[i].as_ref().is_some_and(|s| s.guidance.is_some() && s.steps % p.command_every_steps == 0)
+            });
+            if at_pass.iter().any(|&a| a) {
+                guidance_pass(&dy, p, &mut lanes, &mut slots, cases, at_pass, counters);
+            }
+        }
         // Open-loop bank programs: the bank in force at the step start.
         for (lane, slot) in slots.iter_mut().enumerate() {
             if let Some(s) = slot.as_mut() {
                 let prog = &cases[s.case].bank;
-                if !prog.is_constant() {
+                if prog.is_schedule() {
                     let b = prog.bank_at_rad(get(lanes.t, lane));
                     if b != s.bank_rad {
                         s.bank_rad = b;
@@ -259,14 +389,20 @@ pub(crate) fn run_chunk(cfg: &RunConfig, cases: &[CaseSpec], counters: &mut Grou
         if any_record || ended.any() {
             let d1 = dy.diagnostics(&lanes.y, &lanes.p);
             lanes.accumulate(ended & commit, &d1);
-            for lane in lanes_of(commit) {
-                let s = slots[lane].as_mut().expect("active lane has a slot");
-                if let Some(tr) = s.trajectory.as_mut() {
-                    tr.push(cfg, &lanes.sample(lane, &d1, s.bank_rad));
-                }
-            }
             let crash_bits = crash.to_bitmask();
             let exit_bits = exit.to_bitmask();
+            for lane in lanes_of(commit) {
+                let s = slots[lane].as_mut().expect("active lane has a slot");
+                if exit_bits & (1 << lane) != 0 {
+                    if let Some(g) = s.guidance.as_mut() {
+                        g.mark_exit();
+                    }
+                }
+                if s.trajectory.is_some() {
+                    let sample = lanes.sample(lane, &d1, s, exit_bits & (1 << lane) != 0);
+                    s.trajectory.as_mut().expect("checked").push(cfg, &sample);
+                }
+            }
             let failed_bits = failed.to_bitmask();
             for lane in lanes_of(ended) {
                 let s = slots[lane].take().expect("ended lane has a slot");
@@ -293,6 +429,10 @@ pub(crate) fn run_chunk(cfg: &RunConfig, cases: &[CaseSpec], counters: &mut Grou
                     peak_heat_flux_w_cm2: get(lanes.peak_heat, lane),
                     peak_dynamic_pressure_pa: get(lanes.peak_q, lane),
                     steps: s.steps,
+                    phase_change_time_s: s.guidance.as_ref().and_then(|g| g.phase_change_time_s),
+                    bank_reversals: s.guidance.as_ref().map_or(0, |g| g.reversals),
+                    guidance_predictions: s.guidance.as_ref().map_or(0, |g| g.predictions),
+                    predictor_steps: s.guidance.as_ref().map_or(0, |g| g.predictor_steps),
                 };
                 out[s.case] = Some(CaseOutput { summary: summarize(cfg, end), trajectory: s.trajectory });
             }

@@ -18,6 +18,13 @@ pub struct TrajectoryRow {
     pub flight_path_angle_deg: f64,
     pub heading_deg: f64,
     pub bank_deg: f64,
+    /// entry | energy_management | targeting | exit (open loop: entry, then exit).
+    pub phase: &'static str,
+    pub desired_bank_deg: f64,
+    pub commanded_bank_deg: f64,
+    /// Last predicted apoapsis altitude (NaN before the first prediction, -inf = capture).
+    pub predicted_apoapsis_km: f64,
+    pub density_bias_estimate: f64,
     pub density_kg_m3: f64,
     pub dynamic_pressure_kpa: f64,
     pub g_load: f64,
@@ -53,6 +60,10 @@ pub(crate) struct LaneSample {
     pub drag_accel_m_s2: f64,
     pub lift_to_drag: f64,
     pub heat_flux_w_cm2: f64,
+    pub phase: &'static str,
+    pub desired_bank_rad: f64,
+    pub predicted_apoapsis_km: f64,
+    pub density_bias_estimate: f64,
 }
 
 impl Trajectory {
@@ -77,6 +88,11 @@ impl Trajectory {
             flight_path_angle_deg: sph.flight_path_angle_deg,
             heading_deg: sph.heading_deg,
             bank_deg: s.bank_rad.to_degrees(),
+            phase: s.phase,
+            desired_bank_deg: s.desired_bank_rad.to_degrees(),
+            commanded_bank_deg: s.bank_rad.to_degrees(),
+            predicted_apoapsis_km: s.predicted_apoapsis_km,
+            density_bias_estimate: s.density_bias_estimate,
             density_kg_m3: s.density_kg_m3,
             dynamic_pressure_kpa: s.dynamic_pressure_pa * 1e-3,
             g_load: g,

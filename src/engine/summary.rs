@@ -76,6 +76,11 @@ pub struct Summary {
     pub dv_apoapsis_correction_m_s: Option<f64>,
     pub dv_plane_change_m_s: Option<f64>,
     pub dv_total_m_s: Option<f64>,
+    /// PredGuid: energy management -> targeting switch time.
+    pub phase_change_time_s: Option<f64>,
+    pub bank_reversals: u32,
+    pub guidance_predictions: u64,
+    pub predictor_steps: u64,
     pub status: LaneStatus,
     pub failure_reason: Option<String>,
     pub final_time_s: f64,
@@ -98,6 +103,10 @@ pub(crate) struct LaneEnd {
     pub peak_heat_flux_w_cm2: f64,
     pub peak_dynamic_pressure_pa: f64,
     pub steps: u64,
+    pub phase_change_time_s: Option<f64>,
+    pub bank_reversals: u32,
+    pub guidance_predictions: u64,
+    pub predictor_steps: u64,
 }
 
 pub(crate) fn summarize(cfg: &RunConfig, end: LaneEnd) -> Summary {
@@ -121,6 +130,10 @@ pub(crate) fn summarize(cfg: &RunConfig, end: LaneEnd) -> Summary {
         dv_apoapsis_correction_m_s: None,
         dv_plane_change_m_s: None,
         dv_total_m_s: None,
+        phase_change_time_s: end.phase_change_time_s,
+        bank_reversals: end.bank_reversals,
+        guidance_predictions: end.guidance_predictions,
+        predictor_steps: end.predictor_steps,
         status: end.status,
         failure_reason: end.failure_reason,
         final_time_s: end.t_s,

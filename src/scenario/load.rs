@@ -3,6 +3,8 @@ use std::path::Path;
 
 /// The embedded thesis baseline.
 pub const DEFAULT_SCENARIO_TOML: &str = include_str!("../../data/scenarios/default.toml");
+/// PredGuid constants with their sources, merged into `[guidance]`.
+pub const PREDGUID_TOML: &str = include_str!("../../data/predguid.toml");
 
 /// Read an optional scenario file, merge it over the defaults and apply `--set` overrides.
 pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Scenario, ScenarioError> {
@@ -24,6 +26,12 @@ fn parse_table(text: &str) -> Result<toml::Table, ScenarioError> {
 /// Defaults <- user TOML text <- overrides, then type and range checks.
 pub fn parse_with_overrides(user_toml: Option<&str>, sets: &[String]) -> Result<Scenario, ScenarioError> {
     let mut base = parse_table(DEFAULT_SCENARIO_TOML)?;
+    let predguid = parse_table(PREDGUID_TOML)?;
+    if let Some(toml::Value::Table(g)) = base.get_mut("guidance") {
+        for (k, v) in predguid {
+            g.entry(k).or_insert(v);
+        }
+    }
     if let Some(text) = user_toml {
         let user = parse_table(text)?;
         for (section, value) in user {

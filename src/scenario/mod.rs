@@ -8,7 +8,7 @@ mod load;
 mod validate;
 
 pub use error::ScenarioError;
-pub use load::{apply_override, load, parse_with_overrides, DEFAULT_SCENARIO_TOML};
+pub use load::{apply_override, load, parse_with_overrides, DEFAULT_SCENARIO_TOML, PREDGUID_TOML};
 pub use validate::validate;
 
 use serde::{Deserialize, Serialize};
@@ -105,6 +105,7 @@ pub struct HeatingCfg {
 pub enum GuidanceMode {
     ConstantBank,
     BankSchedule,
+    Predguid,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -114,6 +115,32 @@ pub struct GuidanceCfg {
     pub constant_bank_deg: f64,
     pub bank_schedule_time_s: Vec<f64>,
     pub bank_schedule_deg: Vec<f64>,
+    // PredGuid (defaults and sources: data/predguid.toml)
+    pub command_period_s: f64,
+    pub desired_bank_period_s: f64,
+    pub phase_check_period_s: f64,
+    pub initial_bank_deg: f64,
+    pub bank_min_deg: f64,
+    pub bank_max_deg: f64,
+    pub max_bank_rate_deg_s: f64,
+    pub estimation_min_g_load: f64,
+    pub guidance_min_g_load: f64,
+    pub density_filter_gain: f64,
+    pub lift_to_drag_filter_gain: f64,
+    pub cruise_altitude_km: f64,
+    pub energy_natural_frequency_rad_s: f64,
+    pub energy_damping_ratio: f64,
+    pub energy_max_altitude_error_km: f64,
+    pub phase_check_bank_deg: f64,
+    pub phase_check_tolerance_km: f64,
+    pub miss_tolerance_km_per_km_s: f64,
+    pub bank_tolerance_deg: f64,
+    pub max_corrector_iterations: u32,
+    pub smart_guess_step_deg: f64,
+    pub capture_march_cos_step: f64,
+    pub predictor_step_s: f64,
+    pub predictor_max_time_s: f64,
+    pub lateral_margin: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

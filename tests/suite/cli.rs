@@ -58,7 +58,10 @@ fn validation_cli_trajectory_parquet() {
     for c in ["time_s", "altitude_km", "bank_deg", "heat_load_kj_cm2", "lateral_speed_km_s", "vz_km_s"] {
         assert!(cols.contains(&c.to_string()), "missing column {c}");
     }
-    assert_eq!(cols.len(), 23);
+    for c in ["phase", "desired_bank_deg", "commanded_bank_deg", "predicted_apoapsis_km", "density_bias_estimate"] {
+        assert!(cols.contains(&c.to_string()), "missing guidance column {c}");
+    }
+    assert_eq!(cols.len(), 28);
     let kv = md.key_value_metadata().unwrap();
     let toml = kv.iter().find(|k| k.key == "aerocap.scenario_toml").and_then(|k| k.value.clone()).unwrap();
     // The embedded scenario round-trips through the file's metadata.

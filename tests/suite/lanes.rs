@@ -43,6 +43,7 @@ fn varied_cases(base: &Scenario, cfg: &RunConfig, n: usize) -> Vec<CaseSpec> {
             s.vehicle.lift_to_drag = 0.5 + 1.5 * f(0.236_067_977_5);
             s.vehicle.ballistic_coefficient_kg_m2 = 600.0 + 800.0 * f(0.324_717_957_2);
             s.atmosphere.density_scale = 0.7 + 0.6 * f(0.141_592_653_6);
+            s.guidance.mode = aerocap::scenario::GuidanceMode::ConstantBank;
             if i % 3 == 0 {
                 s.guidance.mode = aerocap::scenario::GuidanceMode::BankSchedule;
                 s.guidance.bank_schedule_time_s = vec![0.0, 60.0 + 100.0 * f(0.7071), 250.0];
@@ -96,7 +97,9 @@ fn validation_lane_invariance_1000_open_loop_cases() {
         let alone = run_batch(&solo, std::slice::from_ref(c));
         assert_eq!(bits(&alone[0].summary), reference[i], "case {i} differs when run alone");
         if c.record {
-            assert_eq!(alone[0].trajectory, outs[i].trajectory, "trajectory of case {i} differs");
+            // Debug formatting of f64 round-trips exactly (and prints NaN), so equal strings = equal bits.
+            let same = format!("{:?}", alone[0].trajectory) == format!("{:?}", outs[i].trajectory);
+            assert!(same, "trajectory of case {i} differs");
         }
     }
 }
@@ -121,12 +124,12 @@ fn validation_nonfinite_lane_fails_alone() {
 #[test]
 fn validation_events_are_located_inside_the_step() {
     // Crash at altitude 0 and exit at the interface, not at step boundaries.
-    let crash = run(&scenario(&["guidance.constant_bank_deg=180"]), false).summary;
+    let crash = run(&scenario(&["guidance.mode=constant-bank", "guidance.constant_bank_deg=180"]), false).summary;
     assert_eq!(crash.outcome, aerocap::engine::Outcome::Crash);
     let r = glam::DVec3::from(crash.final_position_km).length();
     assert!((r - R_MARS).abs() < 1e-5, "crash altitude {} km", r - R_MARS);
     assert!(crash.final_time_s.fract() != 0.0 && crash.final_time_s.fract() != 0.5);
-    let exit = run(&scenario(&[]), false).summary;
+    let exit = run(&scenario(&["guidance.mode=constant-bank"]), false).summary;
     let r = glam::DVec3::from(exit.final_position_km).length();
     assert!((r - R_MARS - 131.1).abs() < 1e-5, "exit altitude {} km", r - R_MARS);
     assert_eq!(exit.exit_time_s, Some(exit.final_time_s));

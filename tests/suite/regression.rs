@@ -10,7 +10,7 @@ fn pin(name: &str, got: f64, pinned: f64) {
 
 #[test]
 fn regression_default_scenario_open_loop() {
-    let s = run(&scenario(&[]), false).summary;
+    let s = run(&scenario(&["guidance.mode=constant-bank"]), false).summary;
     assert_eq!(s.outcome, aerocap::engine::Outcome::TargetMatch);
     pin("apoapsis_altitude_km", s.apoapsis_altitude_km.unwrap(), PIN_APO);
     pin("exit_time_s", s.exit_time_s.unwrap(), PIN_EXIT);

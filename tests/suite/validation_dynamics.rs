@@ -62,6 +62,7 @@ fn cross_check(engine_step_s: f64) -> (f64, f64, [f64; 3]) {
     // Coriolis, centrifugal and J2 term is exercised; 600 s from the interface with the
     // atmosphere on (exit at ~6 min, then vacuum coast).
     let s = scenario(&[
+        "guidance.mode=constant-bank",
         "entry.latitude_deg=20",
         "entry.longitude_deg=-35",
         "entry.heading_deg=30",
@@ -136,6 +137,7 @@ fn validation_jacobi_integral_rotating_j2_vacuum() {
     let vp = (MU * (2.0 / rp - 1.0 / (2.0 * rp))).sqrt();
     let sets = [
         "atmosphere.enabled=false".to_string(),
+        "guidance.mode=constant-bank".to_string(),
         "entry.frame=inertial".to_string(),
         format!("entry.altitude_km={R_MARS}"),
         format!("entry.inertial_speed_km_s={vp}"),

@@ -19,6 +19,7 @@ fn kepler_case(lat: f64, lon: f64, heading: f64) -> Drift {
     assert!((period - 48072.0).abs() < 1.0, "eq. 4.4 period {period}");
     let sets = [
         "atmosphere.enabled=false".to_string(),
+        "guidance.mode=constant-bank".to_string(),
         "planet.j2=0".to_string(),
         "entry.frame=inertial".to_string(),
         format!("entry.altitude_km={}", R_MARS),
