@@ -4,7 +4,7 @@ use aerocap::budget;
 use aerocap::engine::{run_batch_with_stats, BatchStats, RunConfig};
 use aerocap::output::{render_summary, standard_metadata, write_trajectory};
 use aerocap::scenario::{self, Scenario, DEFAULT_SCENARIO_TOML};
-use aerocap::simulate::{case_from_scenario, simulate};
+use aerocap::simulate::simulate;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -131,8 +131,7 @@ fn run(cli: Cli) -> Result<(), String> {
             let base = load(&sc)?;
             let cfg = RunConfig::from_scenario(&base).map_err(|e| e.to_string())?;
             let specs = aerocap::simulate::spread_cases(&base, &cfg, cases, fpa_spread_deg, speed_spread_km_s).map_err(|e| e.to_string())?;
-            let _ = case_from_scenario; // the nominal case is the centre of the spread
-            let (outs, st) = run_batch_with_stats(&cfg, &specs);
+                        let (outs, st) = run_batch_with_stats(&cfg, &specs);
             let mut counts = std::collections::BTreeMap::new();
             for o in &outs {
                 *counts.entry(o.summary.outcome.as_str()).or_insert(0usize) += 1;
@@ -144,6 +143,10 @@ fn run(cli: Cli) -> Result<(), String> {
                     "lane_steps": st.lane_steps, "group_steps": st.group_steps,
                     "lane_utilization": st.lane_utilization(),
                     "rk4_lane_steps_per_s": st.lane_steps as f64 / st.wall_s,
+                    "predictor_group_steps": st.predictor_group_steps,
+                    "predictor_lane_steps": st.predictor_lane_steps,
+                    "predictor_utilization": st.predictor_utilization(),
+                    "predictor_lane_steps_per_case": st.predictor_lane_steps as f64 / st.cases as f64,
                     "outcomes": counts,
                 });
                 println!("{v}");
@@ -155,6 +158,15 @@ fn run(cli: Cli) -> Result<(), String> {
                     st.lane_steps as f64 / st.wall_s,
                     st.threads,
                     st.lanes_per_group
+                );
+            }
+            if st.predictor_group_steps > 0 {
+                println!(
+                    "predictor: {:.0} lane-steps per trajectory, {:.1} % SIMD lane utilisation; truth: {:.0} steps per trajectory; predictor share of RK4 group steps {:.1} %",
+                    st.predictor_lane_steps as f64 / st.cases as f64,
+                    100.0 * st.predictor_utilization(),
+                    st.lane_steps as f64 / st.cases as f64,
+                    100.0 * st.predictor_group_steps as f64 / (st.predictor_group_steps + st.group_steps) as f64
                 );
             }
             print_stats("throughput", &st);

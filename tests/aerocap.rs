@@ -17,5 +17,9 @@ mod lanes;
 mod inputs;
 #[path = "suite/cli.rs"]
 mod cli;
+#[path = "suite/validation_predguid.rs"]
+mod validation_predguid;
+#[path = "suite/predguid_parts.rs"]
+mod predguid_parts;
 #[path = "suite/regression.rs"]
 mod regression;

@@ -19,6 +19,9 @@ pub struct BatchStats {
     pub group_steps: u64,
     pub lane_steps: u64,
     pub group_derivative_evals: u64,
+    pub predictor_group_steps: u64,
+    pub predictor_lane_steps: u64,
+    pub idle_lane_steps: u64,
     pub lanes_per_group: usize,
 }
 
@@ -29,6 +32,10 @@ impl BatchStats {
     /// Fraction of lane slots doing useful work (1 = every group step advanced 4 cases).
     pub fn lane_utilization(&self) -> f64 {
         self.lane_steps as f64 / (self.group_steps as f64 * aerocap_kernels::LANES as f64)
+    }
+    /// The same for the predictor's steps.
+    pub fn predictor_utilization(&self) -> f64 {
+        self.predictor_lane_steps as f64 / (self.predictor_group_steps as f64 * aerocap_kernels::LANES as f64)
     }
 }
 
@@ -74,6 +81,9 @@ pub fn run_batch_with_stats(cfg: &RunConfig, cases: &[CaseSpec]) -> (Vec<CaseOut
         group_steps: counters.group_steps,
         lane_steps: counters.lane_steps,
         group_derivative_evals: counters.group_derivative_evals,
+        predictor_group_steps: counters.predictor_group_steps,
+        predictor_lane_steps: counters.predictor_lane_steps,
+        idle_lane_steps: counters.idle_lane_steps,
         lanes_per_group: cfg.lanes_per_group,
     };
     (outputs, stats)

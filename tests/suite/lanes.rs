@@ -26,6 +26,7 @@ pub fn bits(s: &Summary) -> Vec<u64> {
         o(s.dv_total_m_s),
         s.final_time_s.to_bits(),
     ];
+    v.extend([s.bank_reversals as u64, s.guidance_predictions, s.predictor_steps, o(s.phase_change_time_s)]);
     v.extend(s.final_position_km.iter().chain(s.final_velocity_km_s.iter()).map(|x| x.to_bits()));
     v
 }

@@ -107,7 +107,9 @@ impl Corrector {
             (bank + step).cos()
         } else if self.n_good >= 2 {
             let (a, b) = (self.goods[0].unwrap(), self.goods[1].unwrap());
-            secant(a, b).unwrap_or(b.0) // case 6
+            // case 6; a flat response gives no secant: step towards the target instead.
+            let toward = if b.1 > 0.0 { -p.capture_march_cos_step } else { p.capture_march_cos_step };
+            secant(a, b).unwrap_or(b.0 + toward)
         } else {
             self.capture.unwrap_or(self.current) + p.capture_march_cos_step // case 7
         };
