@@ -1,6 +1,7 @@
 //! Throughput benches (criterion). Figures: derivative evaluations and RK4 steps per second
 //! (4 lanes per call), and open-loop entry-to-exit trajectories per second for a batch at
-//! 4 and at 1 active lanes per group. Run: `cargo bench --bench engine`.
+//! 4 and at 1 active lanes per group; PredGuid: one prediction, one targeting cycle (4 lanes),
+//! and a 1,000-case closed-loop batch. Run: `cargo bench --bench engine`.
 
 use aerocap::engine::{run_batch, RunConfig};
 use aerocap::kernels::{f64x4, rk4, Dynamics, LaneParams, State, V3};
@@ -40,7 +41,9 @@ fn kernels(c: &mut Criterion) {
 }
 
 fn batch(c: &mut Criterion) {
-    let (s, cfg) = setup();
+    let (mut s, _) = setup();
+    s.guidance.mode = aerocap::scenario::GuidanceMode::ConstantBank;
+    let cfg = RunConfig::from_scenario(&s).unwrap();
     let n = 2000;
     let cases = spread_cases(&s, &cfg, n, 0.5, 0.05).unwrap();
     let mut g = c.benchmark_group("open_loop_batch");
@@ -53,5 +56,73 @@ fn batch(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, kernels, batch);
+/// The state 10 s after the default case's phase change (start of targeting), four lanes.
+fn targeting_state(s: &Scenario) -> (State, f64) {
+    let out = aerocap::simulate::simulate(s, true).unwrap().0;
+    let t0 = out.summary.phase_change_time_s.unwrap() + 10.0;
+    let row = out.trajectory.unwrap().rows.into_iter().find(|r| r.time_s >= t0).unwrap();
+    let st = State {
+        r: V3::splat([row.x_km, row.y_km, row.z_km]),
+        v: V3::splat([row.vx_km_s, row.vy_km_s, row.vz_km_s]),
+        heat_load_j_cm2: f64x4::ZERO,
+    };
+    (st, row.speed_inertial_km_s)
+}
+
+fn guidance(c: &mut Criterion) {
+    use aerocap::guidance::predguid::{predictor, Corrector, PredGuidParams, Step};
+    let (s, cfg) = setup();
+    let pg = PredGuidParams::from_scenario(&s);
+    let dy = Dynamics { planet: cfg.planet, atmosphere: &cfg.atmosphere, atmosphere_enabled: true, heating: cfg.heating };
+    let (y, speed) = targeting_state(&s);
+    let p = |cos: [f64; 4]| LaneParams {
+        inv_beta_m2_kg: f64x4::splat(1.0 / 1025.0),
+        lift_to_drag: f64x4::splat(1.5),
+        cos_bank: f64x4::new(cos),
+        sin_bank: f64x4::new(cos.map(|c| (1.0 - c * c).sqrt())),
+        density_scale: f64x4::ONE,
+        heat_coeff: f64x4::ZERO,
+    };
+    let all = f64x4::splat(f64::from_bits(u64::MAX));
+    let mut g = c.benchmark_group("predguid");
+    g.bench_function("prediction_x4_lanes", |b| {
+        b.iter(|| predictor::predict(&dy, black_box(&y), &p([0.9, 0.8, 0.7, 0.6]), all, pg.predictor_step_s, pg.predictor_max_time_s))
+    });
+    // One targeting cycle for four lanes: corrector iterations, predictions in lockstep.
+    g.bench_function("targeting_cycle_x4_lanes", |b| {
+        b.iter(|| {
+            let starts = [0.95, 0.85, 0.5, 0.2];
+            let mut cs: Vec<(Corrector, Step)> = starts.iter().map(|&c0| Corrector::new(&pg, speed, c0)).collect();
+            loop {
+                let cos: [f64; 4] = std::array::from_fn(|i| match cs[i].1 { Step::Predict(x) => x, Step::Done(x) => x });
+                let asking: [bool; 4] = std::array::from_fn(|i| matches!(cs[i].1, Step::Predict(_)));
+                if !asking.iter().any(|&a| a) {
+                    break cos;
+                }
+                let mask = f64x4::new(asking.map(|a| if a { f64::from_bits(u64::MAX) } else { 0.0 }));
+                let pr = predictor::predict(&dy, &y, &p(cos), mask, pg.predictor_step_s, pg.predictor_max_time_s);
+                for i in 0..4 {
+                    if asking[i] {
+                        let step = cs[i].0.feed(&pg, pr.apoapsis_altitude_km[i]);
+                        cs[i].1 = step;
+                    }
+                }
+            }
+        })
+    });
+    g.finish();
+
+    let n = 1000;
+    let cases = spread_cases(&s, &cfg, n, 0.5, 0.05).unwrap();
+    let mut g = c.benchmark_group("closed_loop_batch");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(n as u64));
+    for lanes in [4usize, 1] {
+        let cfg = RunConfig { lanes_per_group: lanes, ..cfg.clone() };
+        g.bench_with_input(BenchmarkId::new("lanes_per_group", lanes), &cfg, |b, cfg| b.iter(|| run_batch(cfg, &cases)));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, kernels, batch, guidance);
 criterion_main!(benches);

@@ -33,5 +33,15 @@ pub fn render_summary(s: &Summary) -> String {
         opt(s.dv_plane_change_m_s, 1, ""),
         opt(s.dv_total_m_s, 1, "")
     );
+    if s.guidance_predictions > 0 {
+        let _ = writeln!(
+            o,
+            "PredGuid           phase change {}, {} bank reversals, {} predictions, {} predictor steps",
+            opt(s.phase_change_time_s, 1, "s"),
+            s.bank_reversals,
+            s.guidance_predictions,
+            s.predictor_steps
+        );
+    }
     o
 }
