@@ -18,10 +18,19 @@ fn setup() -> (Scenario, RunConfig) {
 
 fn kernels(c: &mut Criterion) {
     let (_, cfg) = setup();
-    let dy = Dynamics { planet: cfg.planet, atmosphere: &cfg.atmosphere, atmosphere_enabled: true, heating: cfg.heating };
+    let dy = Dynamics {
+        planet: cfg.planet,
+        atmosphere: &cfg.atmosphere,
+        atmosphere_enabled: true,
+        heating: cfg.heating,
+    };
     let r0 = cfg.planet.radius_km + 60.0;
     let y = State {
-        r: V3::new(f64x4::new([r0, r0 - 1.0, r0 - 2.0, r0 - 3.0]), f64x4::splat(10.0), f64x4::splat(-5.0)),
+        r: V3::new(
+            f64x4::new([r0, r0 - 1.0, r0 - 2.0, r0 - 3.0]),
+            f64x4::splat(10.0),
+            f64x4::splat(-5.0),
+        ),
         v: V3::new(f64x4::splat(-0.3), f64x4::splat(5.6), f64x4::splat(0.1)),
         heat_load_j_cm2: f64x4::ZERO,
     };
@@ -35,8 +44,12 @@ fn kernels(c: &mut Criterion) {
     };
     let mut g = c.benchmark_group("kernels");
     g.throughput(Throughput::Elements(4)); // lane-evaluations per call
-    g.bench_function("derivative_x4", |b| b.iter(|| dy.derivative(black_box(&y), black_box(&p))));
-    g.bench_function("rk4_step_x4", |b| b.iter(|| rk4::step(&dy, black_box(&y), black_box(&p), f64x4::splat(0.5))));
+    g.bench_function("derivative_x4", |b| {
+        b.iter(|| dy.derivative(black_box(&y), black_box(&p)))
+    });
+    g.bench_function("rk4_step_x4", |b| {
+        b.iter(|| rk4::step(&dy, black_box(&y), black_box(&p), f64x4::splat(0.5)))
+    });
     g.finish();
 }
 
@@ -44,14 +57,25 @@ fn batch(c: &mut Criterion) {
     let (mut s, _) = setup();
     s.guidance.mode = aerocap::scenario::GuidanceMode::ConstantBank;
     let cfg = RunConfig::from_scenario(&s).unwrap();
-    let n = 2000;
-    let cases = spread_cases(&s, &cfg, n, 0.5, 0.05).unwrap();
-    let mut g = c.benchmark_group("open_loop_batch");
+    batch_bench(c, "open_loop_batch", &s, &cfg, 2000);
+}
+
+/// `n` cases around the scenario entry, at 4 and at 1 active lanes per group.
+fn batch_bench(c: &mut Criterion, name: &str, s: &Scenario, cfg: &RunConfig, n: usize) {
+    let cases = spread_cases(s, cfg, n, 0.5, 0.05).unwrap();
+    let mut g = c.benchmark_group(name);
     g.sample_size(10);
     g.throughput(Throughput::Elements(n as u64));
     for lanes in [4usize, 1] {
-        let cfg = RunConfig { lanes_per_group: lanes, ..cfg.clone() };
-        g.bench_with_input(BenchmarkId::new("lanes_per_group", lanes), &cfg, |b, cfg| b.iter(|| run_batch(cfg, &cases)));
+        let cfg = RunConfig {
+            lanes_per_group: lanes,
+            ..cfg.clone()
+        };
+        g.bench_with_input(
+            BenchmarkId::new("lanes_per_group", lanes),
+            &cfg,
+            |b, cfg| b.iter(|| run_batch(cfg, &cases)),
+        );
     }
     g.finish();
 }
@@ -60,7 +84,13 @@ fn batch(c: &mut Criterion) {
 fn targeting_state(s: &Scenario) -> (State, f64) {
     let out = aerocap::simulate::simulate(s, true).unwrap().0;
     let t0 = out.summary.phase_change_time_s.unwrap() + 10.0;
-    let row = out.trajectory.unwrap().rows.into_iter().find(|r| r.time_s >= t0).unwrap();
+    let row = out
+        .trajectory
+        .unwrap()
+        .rows
+        .into_iter()
+        .find(|r| r.time_s >= t0)
+        .unwrap();
     let st = State {
         r: V3::splat([row.x_km, row.y_km, row.z_km]),
         v: V3::splat([row.vx_km_s, row.vy_km_s, row.vz_km_s]),
@@ -73,7 +103,12 @@ fn guidance(c: &mut Criterion) {
     use aerocap::guidance::predguid::{predictor, Corrector, PredGuidParams, Step};
     let (s, cfg) = setup();
     let pg = PredGuidParams::from_scenario(&s);
-    let dy = Dynamics { planet: cfg.planet, atmosphere: &cfg.atmosphere, atmosphere_enabled: true, heating: cfg.heating };
+    let dy = Dynamics {
+        planet: cfg.planet,
+        atmosphere: &cfg.atmosphere,
+        atmosphere_enabled: true,
+        heating: cfg.heating,
+    };
     let (y, speed) = targeting_state(&s);
     let p = |cos: [f64; 4]| LaneParams {
         inv_beta_m2_kg: f64x4::splat(1.0 / 1025.0),
@@ -86,21 +121,45 @@ fn guidance(c: &mut Criterion) {
     let all = f64x4::splat(f64::from_bits(u64::MAX));
     let mut g = c.benchmark_group("predguid");
     g.bench_function("prediction_x4_lanes", |b| {
-        b.iter(|| predictor::predict(&dy, black_box(&y), &p([0.9, 0.8, 0.7, 0.6]), all, pg.predictor_step_s, pg.predictor_max_time_s))
+        b.iter(|| {
+            predictor::predict(
+                &dy,
+                black_box(&y),
+                &p([0.9, 0.8, 0.7, 0.6]),
+                all,
+                pg.predictor_step_s,
+                pg.predictor_max_time_s,
+            )
+        })
     });
     // One targeting cycle for four lanes: corrector iterations, predictions in lockstep.
     g.bench_function("targeting_cycle_x4_lanes", |b| {
         b.iter(|| {
             let starts = [0.95, 0.85, 0.5, 0.2];
-            let mut cs: Vec<(Corrector, Step)> = starts.iter().map(|&c0| Corrector::new(&pg, speed, c0)).collect();
+            let mut cs: Vec<(Corrector, Step)> = starts
+                .iter()
+                .map(|&c0| Corrector::new(&pg, speed, c0))
+                .collect();
             loop {
-                let cos: [f64; 4] = std::array::from_fn(|i| match cs[i].1 { Step::Predict(x) => x, Step::Done(x) => x });
-                let asking: [bool; 4] = std::array::from_fn(|i| matches!(cs[i].1, Step::Predict(_)));
+                let cos: [f64; 4] = std::array::from_fn(|i| match cs[i].1 {
+                    Step::Predict(x) => x,
+                    Step::Done(x) => x,
+                });
+                let asking: [bool; 4] =
+                    std::array::from_fn(|i| matches!(cs[i].1, Step::Predict(_)));
                 if !asking.iter().any(|&a| a) {
                     break cos;
                 }
-                let mask = f64x4::new(asking.map(|a| if a { f64::from_bits(u64::MAX) } else { 0.0 }));
-                let pr = predictor::predict(&dy, &y, &p(cos), mask, pg.predictor_step_s, pg.predictor_max_time_s);
+                let mask =
+                    f64x4::new(asking.map(|a| if a { f64::from_bits(u64::MAX) } else { 0.0 }));
+                let pr = predictor::predict(
+                    &dy,
+                    &y,
+                    &p(cos),
+                    mask,
+                    pg.predictor_step_s,
+                    pg.predictor_max_time_s,
+                );
                 for i in 0..4 {
                     if asking[i] {
                         let step = cs[i].0.feed(&pg, pr.apoapsis_altitude_km[i]);
@@ -112,16 +171,7 @@ fn guidance(c: &mut Criterion) {
     });
     g.finish();
 
-    let n = 1000;
-    let cases = spread_cases(&s, &cfg, n, 0.5, 0.05).unwrap();
-    let mut g = c.benchmark_group("closed_loop_batch");
-    g.sample_size(10);
-    g.throughput(Throughput::Elements(n as u64));
-    for lanes in [4usize, 1] {
-        let cfg = RunConfig { lanes_per_group: lanes, ..cfg.clone() };
-        g.bench_with_input(BenchmarkId::new("lanes_per_group", lanes), &cfg, |b, cfg| b.iter(|| run_batch(cfg, &cases)));
-    }
-    g.finish();
+    batch_bench(c, "closed_loop_batch", &s, &cfg, 1000);
 }
 
 criterion_group!(benches, kernels, batch, guidance);

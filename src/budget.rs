@@ -111,15 +111,27 @@ pub fn budget(s: &Scenario) -> Budget {
     let plane_change = b
         .plane_change_inclinations_deg
         .iter()
-        .map(|&i| PlaneChange { inclination_deg: i, dv_km_s: plane_change_dv_km_s(v_final, i.to_radians()) })
+        .map(|&i| PlaneChange {
+            inclination_deg: i,
+            dv_km_s: plane_change_dv_km_s(v_final, i.to_radians()),
+        })
         .collect();
 
-    let best = two_burn.iter().map(|c| c.dv_total_km_s).fold(f64::INFINITY, f64::min);
+    let best = two_burn
+        .iter()
+        .map(|c| c.dv_total_km_s)
+        .fold(f64::INFINITY, f64::min);
     let worst = two_burn.iter().map(|c| c.dv_total_km_s).fold(0.0, f64::max);
-    let dv_atm = [dv_m - worst - b.lateral_dv_km_s, dv_m - best - b.lateral_dv_km_s];
+    let dv_atm = [
+        dv_m - worst - b.lateral_dv_km_s,
+        dv_m - best - b.lateral_dv_km_s,
+    ];
     let ve = b.isp_s * G0_M_S2 / 1000.0; // km/s
     let mr_prop = (dv_m / ve).exp();
-    let mr_aero = [((dv_m - dv_atm[0]) / ve).exp(), ((dv_m - dv_atm[1]) / ve).exp()];
+    let mr_aero = [
+        ((dv_m - dv_atm[0]) / ve).exp(),
+        ((dv_m - dv_atm[1]) / ve).exp(),
+    ];
     let gain = mr_aero.map(|m| (mr_prop / m - 1.0) * 100.0);
     let reduction = mr_aero.map(|m| (1.0 - m / mr_prop) * 100.0);
 
@@ -195,10 +207,26 @@ pub fn render(b: &Budget) -> String {
     use std::fmt::Write;
     let mut o = String::new();
     let _ = writeln!(o, "Propulsive comparison (thesis sections 4.6-4.7)");
-    let _ = writeln!(o, "  Earth departure: v_circ {:.4} km/s, v_pericenter {:.4} km/s, dV {:.4} km/s", b.earth_circular_speed_km_s, b.earth_pericenter_speed_km_s, b.dv_earth_departure_km_s);
-    let _ = writeln!(o, "  Mars insertion:  v_circ {:.4} km/s, v_pericenter {:.4} km/s, dV {:.4} km/s", b.mars_circular_speed_km_s, b.mars_pericenter_speed_km_s, b.dv_mars_insertion_km_s);
-    let _ = writeln!(o, "  Full-propulsive total: {:.4} km/s", b.dv_propulsive_total_km_s);
-    let _ = writeln!(o, "Aerocapture exit orbit: a {:.2} km, rp {:.2} km (periapsis altitude {:.2} km)", b.exit_semi_major_axis_km, b.exit_periapsis_radius_km, b.exit_periapsis_altitude_km);
+    let _ = writeln!(
+        o,
+        "  Earth departure: v_circ {:.4} km/s, v_pericenter {:.4} km/s, dV {:.4} km/s",
+        b.earth_circular_speed_km_s, b.earth_pericenter_speed_km_s, b.dv_earth_departure_km_s
+    );
+    let _ = writeln!(
+        o,
+        "  Mars insertion:  v_circ {:.4} km/s, v_pericenter {:.4} km/s, dV {:.4} km/s",
+        b.mars_circular_speed_km_s, b.mars_pericenter_speed_km_s, b.dv_mars_insertion_km_s
+    );
+    let _ = writeln!(
+        o,
+        "  Full-propulsive total: {:.4} km/s",
+        b.dv_propulsive_total_km_s
+    );
+    let _ = writeln!(
+        o,
+        "Aerocapture exit orbit: a {:.2} km, rp {:.2} km (periapsis altitude {:.2} km)",
+        b.exit_semi_major_axis_km, b.exit_periapsis_radius_km, b.exit_periapsis_altitude_km
+    );
     for c in &b.two_burn {
         let _ = writeln!(
             o,
@@ -207,15 +235,38 @@ pub fn render(b: &Budget) -> String {
         );
     }
     for p in &b.plane_change {
-        let _ = writeln!(o, "  plane change {:.2} deg: {:.4} km/s", p.inclination_deg, p.dv_km_s);
+        let _ = writeln!(
+            o,
+            "  plane change {:.2} deg: {:.4} km/s",
+            p.inclination_deg, p.dv_km_s
+        );
     }
     let _ = writeln!(o, "Atmospheric dV (lateral {:.4} km/s): {:.4} - {:.4} km/s, {:.2} - {:.2} % of the insertion dV", b.lateral_dv_km_s, b.dv_atmospheric_km_s[0], b.dv_atmospheric_km_s[1], b.insertion_dv_reduction_percent[0], b.insertion_dv_reduction_percent[1]);
-    let _ = writeln!(o, "Rocket equation: m_i/m_f propulsive {:.4}, aerocapture {:.4} - {:.4}", b.mass_ratio_propulsive, b.mass_ratio_aerocapture[1], b.mass_ratio_aerocapture[0]);
-    let _ = writeln!(o, "  final mass gain {:.2} - {:.2} %, or initial mass reduction {:.2} - {:.2} %", b.final_mass_gain_percent[0], b.final_mass_gain_percent[1], b.initial_mass_reduction_percent[0], b.initial_mass_reduction_percent[1]);
-    let _ = writeln!(o, "Time to final orbit: {:.1} s = {:.4} h", b.time_to_final_orbit_s, b.time_to_final_orbit_h);
+    let _ = writeln!(
+        o,
+        "Rocket equation: m_i/m_f propulsive {:.4}, aerocapture {:.4} - {:.4}",
+        b.mass_ratio_propulsive, b.mass_ratio_aerocapture[1], b.mass_ratio_aerocapture[0]
+    );
+    let _ = writeln!(
+        o,
+        "  final mass gain {:.2} - {:.2} %, or initial mass reduction {:.2} - {:.2} %",
+        b.final_mass_gain_percent[0],
+        b.final_mass_gain_percent[1],
+        b.initial_mass_reduction_percent[0],
+        b.initial_mass_reduction_percent[1]
+    );
+    let _ = writeln!(
+        o,
+        "Time to final orbit: {:.1} s = {:.4} h",
+        b.time_to_final_orbit_s, b.time_to_final_orbit_h
+    );
     let _ = writeln!(o, "Where the thesis prints other values:");
     for d in &b.discrepancies {
-        let _ = writeln!(o, "  {}: aerocap {:.4}, thesis {:.4} - {}", d.quantity, d.aerocap, d.thesis, d.why);
+        let _ = writeln!(
+            o,
+            "  {}: aerocap {:.4}, thesis {:.4} - {}",
+            d.quantity, d.aerocap, d.thesis, d.why
+        );
     }
     o
 }

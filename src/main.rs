@@ -10,7 +10,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "aerocap", version, about = "Lockstep SoA aerocapture engine (Mars, J2, COSPAR, bank-angle guidance)")]
+#[command(
+    name = "aerocap",
+    version,
+    about = "Lockstep SoA aerocapture engine (Mars, J2, COSPAR, bank-angle guidance)"
+)]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -106,11 +110,15 @@ fn run(cli: Cli) -> Result<(), String> {
             let (o, st) = simulate(&s, out.is_some()).map_err(|e| e.to_string())?;
             if let (Some(dir), Some(tr)) = (&out, &o.trajectory) {
                 let path = dir.join("trajectory.parquet");
-                write_trajectory(&path, tr, &standard_metadata(&s.to_toml(), &command_line())).map_err(|e| e.to_string())?;
+                write_trajectory(&path, tr, &standard_metadata(&s.to_toml(), &command_line()))
+                    .map_err(|e| e.to_string())?;
                 eprintln!("wrote {} ({} rows)", path.display(), tr.rows.len());
             }
             if json {
-                println!("{}", serde_json::to_string(&o.summary).map_err(|e| e.to_string())?);
+                println!(
+                    "{}",
+                    serde_json::to_string(&o.summary).map_err(|e| e.to_string())?
+                );
             } else {
                 print!("{}", render_summary(&o.summary));
             }
@@ -124,14 +132,27 @@ fn run(cli: Cli) -> Result<(), String> {
                 print!("{}", budget::render(&b));
             }
         }
-        Cmd::Throughput { sc, cases, fpa_spread_deg, speed_spread_km_s, json } => {
+        Cmd::Throughput {
+            sc,
+            cases,
+            fpa_spread_deg,
+            speed_spread_km_s,
+            json,
+        } => {
             if cases == 0 {
                 return Err("--cases = 0: allowed range 1 or more".into());
             }
             let base = load(&sc)?;
             let cfg = RunConfig::from_scenario(&base).map_err(|e| e.to_string())?;
-            let specs = aerocap::simulate::spread_cases(&base, &cfg, cases, fpa_spread_deg, speed_spread_km_s).map_err(|e| e.to_string())?;
-                        let (outs, st) = run_batch_with_stats(&cfg, &specs);
+            let specs = aerocap::simulate::spread_cases(
+                &base,
+                &cfg,
+                cases,
+                fpa_spread_deg,
+                speed_spread_km_s,
+            )
+            .map_err(|e| e.to_string())?;
+            let (outs, st) = run_batch_with_stats(&cfg, &specs);
             let mut counts = std::collections::BTreeMap::new();
             for o in &outs {
                 *counts.entry(o.summary.outcome.as_str()).or_insert(0usize) += 1;

@@ -1,6 +1,8 @@
 //! The `simulate` job: one scenario, one case (a batch of one).
 
-use crate::engine::{run_batch_with_stats, BankProgram, BatchStats, CaseOutput, CaseSpec, RunConfig, RunConfigError};
+use crate::engine::{
+    run_batch_with_stats, BankProgram, BatchStats, CaseOutput, CaseSpec, RunConfig, RunConfigError,
+};
 use crate::frames::entry_state;
 use crate::scenario::{GuidanceMode, Scenario};
 use std::sync::Arc;
@@ -8,10 +10,18 @@ use std::sync::Arc;
 /// The open-loop bank program of a scenario.
 pub fn bank_program(s: &Scenario) -> BankProgram {
     match s.guidance.mode {
-        GuidanceMode::ConstantBank => BankProgram::Constant { bank_rad: s.guidance.constant_bank_deg.to_radians() },
+        GuidanceMode::ConstantBank => BankProgram::Constant {
+            bank_rad: s.guidance.constant_bank_deg.to_radians(),
+        },
         GuidanceMode::BankSchedule => BankProgram::Schedule {
             time_s: Arc::from(s.guidance.bank_schedule_time_s.clone()),
-            bank_rad: s.guidance.bank_schedule_deg.iter().map(|b| b.to_radians()).collect::<Vec<_>>().into(),
+            bank_rad: s
+                .guidance
+                .bank_schedule_deg
+                .iter()
+                .map(|b| b.to_radians())
+                .collect::<Vec<_>>()
+                .into(),
         },
         GuidanceMode::Predguid => BankProgram::PredGuid,
     }

@@ -1,8 +1,18 @@
 //! The one integration-test binary (one link step for the whole suite).
 //! `validation_*`: against a published or independent reference; `regression_*`: pinned.
 
+#[path = "suite/cli.rs"]
+mod cli;
 #[path = "suite/common.rs"]
 mod common;
+#[path = "suite/inputs.rs"]
+mod inputs;
+#[path = "suite/lanes.rs"]
+mod lanes;
+#[path = "suite/predguid_parts.rs"]
+mod predguid_parts;
+#[path = "suite/regression.rs"]
+mod regression;
 #[path = "suite/validation_budget.rs"]
 mod validation_budget;
 #[path = "suite/validation_dynamics.rs"]
@@ -11,15 +21,5 @@ mod validation_dynamics;
 mod validation_frames;
 #[path = "suite/validation_kepler.rs"]
 mod validation_kepler;
-#[path = "suite/lanes.rs"]
-mod lanes;
-#[path = "suite/inputs.rs"]
-mod inputs;
-#[path = "suite/cli.rs"]
-mod cli;
 #[path = "suite/validation_predguid.rs"]
 mod validation_predguid;
-#[path = "suite/predguid_parts.rs"]
-mod predguid_parts;
-#[path = "suite/regression.rs"]
-mod regression;

@@ -140,7 +140,11 @@ impl<A: DensityModel> Dynamics<'_, A> {
 
     /// The derivative and the flight quantities at `s` (shared arithmetic, no extra cost).
     #[inline(always)]
-    pub fn derivative_with_diagnostics(&self, s: &State, p: &LaneParams) -> (Derivative, Diagnostics) {
+    pub fn derivative_with_diagnostics(
+        &self,
+        s: &State,
+        p: &LaneParams,
+    ) -> (Derivative, Diagnostics) {
         let r2 = s.r.norm2();
         let radius = r2.sqrt();
         let inv_r = f64x4::ONE / radius;
@@ -148,8 +152,23 @@ impl<A: DensityModel> Dynamics<'_, A> {
         let v_rel = self.relative_velocity(s);
         let (speed, d) = self.air(p, radius, v_rel);
         let inv_v = f64x4::ONE / speed.max(f64x4::splat(1e-300));
-        let a = aero::acceleration(s.r, v_rel, inv_v, d.drag_accel_m_s2, p.lift_to_drag, p.cos_bank, p.sin_bank);
-        (Derivative { r: s.v, v: g + a, heat_load_j_cm2: d.heat_flux_w_cm2 }, d)
+        let a = aero::acceleration(
+            s.r,
+            v_rel,
+            inv_v,
+            d.drag_accel_m_s2,
+            p.lift_to_drag,
+            p.cos_bank,
+            p.sin_bank,
+        );
+        (
+            Derivative {
+                r: s.v,
+                v: g + a,
+                heat_load_j_cm2: d.heat_flux_w_cm2,
+            },
+            d,
+        )
     }
 
     /// The aerodynamic acceleration alone (what an accelerometer senses), km/s^2.
@@ -159,7 +178,18 @@ impl<A: DensityModel> Dynamics<'_, A> {
         let v_rel = self.relative_velocity(s);
         let (speed, d) = self.air(p, radius, v_rel);
         let inv_v = f64x4::ONE / speed.max(f64x4::splat(1e-300));
-        (aero::acceleration(s.r, v_rel, inv_v, d.drag_accel_m_s2, p.lift_to_drag, p.cos_bank, p.sin_bank), d)
+        (
+            aero::acceleration(
+                s.r,
+                v_rel,
+                inv_v,
+                d.drag_accel_m_s2,
+                p.lift_to_drag,
+                p.cos_bank,
+                p.sin_bank,
+            ),
+            d,
+        )
     }
 
     /// Flight quantities (no derivative), same arithmetic as [`Self::derivative`].

@@ -33,9 +33,13 @@ impl HeatingModel {
             HeatingModel::Fuhry => {
                 let rn_ft = nose_radius_m / M_PER_FT;
                 let v_scale = (1000.0 / M_PER_FT / FUHRY_V_REF_FT_S).powf(3.5);
-                FUHRY_K_BTU / rn_ft.sqrt() / FUHRY_RHO_SL_KG_M3.sqrt() * v_scale * BTU_FT2_S_TO_W_CM2
+                FUHRY_K_BTU / rn_ft.sqrt() / FUHRY_RHO_SL_KG_M3.sqrt()
+                    * v_scale
+                    * BTU_FT2_S_TO_W_CM2
             }
-            HeatingModel::SuttonGraves => SUTTON_GRAVES_MARS_K_SI / nose_radius_m.sqrt() * 1.0e9 / 1.0e4,
+            HeatingModel::SuttonGraves => {
+                SUTTON_GRAVES_MARS_K_SI / nose_radius_m.sqrt() * 1.0e9 / 1.0e4
+            }
         }
     }
 

@@ -23,7 +23,9 @@ pub use wide::f64x4;
 /// Number of cases one SIMD group advances per instruction.
 pub const LANES: usize = 4;
 
-pub use atmosphere::{AtmosphereError, AtmosphereModel, Cospar, DensityModel, ExponentialBand, TabulatedAtmosphere};
+pub use atmosphere::{
+    AtmosphereError, AtmosphereModel, Cospar, DensityModel, ExponentialBand, TabulatedAtmosphere,
+};
 pub use eom::{Derivative, Diagnostics, Dynamics, LaneParams, State};
 pub use heating::HeatingModel;
 pub use planet::Planet;

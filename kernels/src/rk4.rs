@@ -12,7 +12,12 @@ pub fn step<A: DensityModel>(dyn_: &Dynamics<'_, A>, y: &State, p: &LaneParams, 
 
 /// One step, also returning the flight quantities at the start state (from k1, free).
 #[inline(always)]
-pub fn step_with_diagnostics<A: DensityModel>(dyn_: &Dynamics<'_, A>, y: &State, p: &LaneParams, h: f64x4) -> (State, Diagnostics) {
+pub fn step_with_diagnostics<A: DensityModel>(
+    dyn_: &Dynamics<'_, A>,
+    y: &State,
+    p: &LaneParams,
+    h: f64x4,
+) -> (State, Diagnostics) {
     let half = h * f64x4::HALF;
     let (k1, diag) = dyn_.derivative_with_diagnostics(y, p);
     let k2 = dyn_.derivative(&y.add_scaled(&k1, half), p);
@@ -38,8 +43,13 @@ pub fn step_with_diagnostics<A: DensityModel>(dyn_: &Dynamics<'_, A>, y: &State,
             ),
             sixth,
         ),
-        heat_load_j_cm2: comb(k1.heat_load_j_cm2, k2.heat_load_j_cm2, k3.heat_load_j_cm2, k4.heat_load_j_cm2)
-            .mul_add(sixth, y.heat_load_j_cm2),
+        heat_load_j_cm2: comb(
+            k1.heat_load_j_cm2,
+            k2.heat_load_j_cm2,
+            k3.heat_load_j_cm2,
+            k4.heat_load_j_cm2,
+        )
+        .mul_add(sixth, y.heat_load_j_cm2),
     };
     (next, diag)
 }

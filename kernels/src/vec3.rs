@@ -46,17 +46,29 @@ impl V3 {
     /// `self + o * s`, fused.
     #[inline(always)]
     pub fn add_scaled(self, o: V3, s: f64x4) -> V3 {
-        V3::new(o.x.mul_add(s, self.x), o.y.mul_add(s, self.y), o.z.mul_add(s, self.z))
+        V3::new(
+            o.x.mul_add(s, self.x),
+            o.y.mul_add(s, self.y),
+            o.z.mul_add(s, self.z),
+        )
     }
     /// Lane `i` as a plain array.
     #[inline]
     pub fn lane(self, i: usize) -> [f64; 3] {
-        [self.x.to_array()[i], self.y.to_array()[i], self.z.to_array()[i]]
+        [
+            self.x.to_array()[i],
+            self.y.to_array()[i],
+            self.z.to_array()[i],
+        ]
     }
     /// Per-lane choice: where `mask` is set take `self`, else `other`.
     #[inline(always)]
     pub fn select(mask: f64x4, a: V3, b: V3) -> V3 {
-        V3::new(mask.select(a.x, b.x), mask.select(a.y, b.y), mask.select(a.z, b.z))
+        V3::new(
+            mask.select(a.x, b.x),
+            mask.select(a.y, b.y),
+            mask.select(a.z, b.z),
+        )
     }
 }
 

@@ -27,7 +27,12 @@ fn cospar() -> Cospar {
 }
 
 fn mars() -> Planet {
-    Planet { radius_km: 3396.2, mu_km3_s2: 4.28282804e4, omega_rad_s: 7.088218127e-5, j2: 0.00196045 }
+    Planet {
+        radius_km: 3396.2,
+        mu_km3_s2: 4.28282804e4,
+        omega_rad_s: 7.088218127e-5,
+        j2: 0.00196045,
+    }
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -44,8 +49,16 @@ fn validation_cospar_published_points() {
     assert!(rel(below, 1.093e-4) < 5e-3, "rho(50-) = {below}");
     assert!(rel(m.density_scalar_kg_m3(50.0), 1.08e-4) < 1e-15);
     // READING.md: rho(80 km) = 2.3e-6, rho(100 km) = 1.6e-7 kg/m^3 (two digits).
-    assert!(rel(m.density_scalar_kg_m3(80.0), 2.3e-6) < 0.03, "{}", m.density_scalar_kg_m3(80.0));
-    assert!(rel(m.density_scalar_kg_m3(100.0), 1.6e-7) < 0.04, "{}", m.density_scalar_kg_m3(100.0));
+    assert!(
+        rel(m.density_scalar_kg_m3(80.0), 2.3e-6) < 0.03,
+        "{}",
+        m.density_scalar_kg_m3(80.0)
+    );
+    assert!(
+        rel(m.density_scalar_kg_m3(100.0), 1.6e-7) < 0.04,
+        "{}",
+        m.density_scalar_kg_m3(100.0)
+    );
     // Zero above the interface, positive just below.
     assert_eq!(m.density_scalar_kg_m3(131.1 + 1e-9), 0.0);
     assert!(m.density_scalar_kg_m3(131.1) > 0.0);
@@ -57,10 +70,19 @@ fn validation_cospar_simd_matches_scalar_formula() {
     let m = cospar();
     for i in 0..1311 {
         let h = i as f64 * 0.1;
-        let b = if h >= 50.0 { &m.bands()[1] } else { &m.bands()[0] };
-        let expect = b.reference_density_kg_m3 * (-(h - b.reference_altitude_km) / b.scale_height_km(h)).exp();
+        let b = if h >= 50.0 {
+            &m.bands()[1]
+        } else {
+            &m.bands()[0]
+        };
+        let expect = b.reference_density_kg_m3
+            * (-(h - b.reference_altitude_km) / b.scale_height_km(h)).exp();
         let lanes = m.density_kg_m3(f64x4::new([h, 0.0, h, 120.0])).to_array();
-        assert!(rel(lanes[0], expect) < 1e-14, "h = {h}: {} vs {expect}", lanes[0]);
+        assert!(
+            rel(lanes[0], expect) < 1e-14,
+            "h = {h}: {} vs {expect}",
+            lanes[0]
+        );
         assert_eq!(lanes[0].to_bits(), lanes[2].to_bits());
     }
 }
@@ -87,16 +109,23 @@ fn validation_table_exponential_is_exact() {
 
 #[test]
 fn validation_table_rejects_bad_rows() {
-    let e = TabulatedAtmosphere::try_new(vec![0.0, 0.0], vec![1.0, 0.5], None, None, 131.1).unwrap_err();
+    let e = TabulatedAtmosphere::try_new(vec![0.0, 0.0], vec![1.0, 0.5], None, None, 131.1)
+        .unwrap_err();
     assert!(e.to_string().contains("row 2"), "{e}");
-    let e = TabulatedAtmosphere::try_new(vec![0.0, 1.0], vec![1.0, -0.5], None, None, 131.1).unwrap_err();
+    let e = TabulatedAtmosphere::try_new(vec![0.0, 1.0], vec![1.0, -0.5], None, None, 131.1)
+        .unwrap_err();
     assert!(e.to_string().contains("density_kg_m3 = -0.5"), "{e}");
 }
 
 #[test]
 fn validation_j2_acceleration_is_minus_gradient_of_potential() {
     let p = mars();
-    let pts = [[3500.0, 200.0, 900.0], [-2000.0, 3100.0, -1500.0], [100.0, -50.0, 3600.0], [6792.4, 0.0, 0.0]];
+    let pts = [
+        [3500.0, 200.0, 900.0],
+        [-2000.0, 3100.0, -1500.0],
+        [100.0, -50.0, 3600.0],
+        [6792.4, 0.0, 0.0],
+    ];
     for r in pts {
         let a = gravity::acceleration_scalar(&p, r);
         let h = 1e-2; // km; central differences: truncation ~ (h/r)^2, round-off ~ 1e-11 relative
@@ -106,7 +135,12 @@ fn validation_j2_acceleration_is_minus_gradient_of_potential() {
             rp[k] += h;
             rm[k] -= h;
             let grad = (gravity::potential(&p, rp) - gravity::potential(&p, rm)) / (2.0 * h);
-            assert!(((a[k] + grad) / an).abs() < 1e-9, "r = {r:?} axis {k}: a = {} -dU = {}", a[k], -grad);
+            assert!(
+                ((a[k] + grad) / an).abs() < 1e-9,
+                "r = {r:?} axis {k}: a = {} -dU = {}",
+                a[k],
+                -grad
+            );
         }
     }
 }
@@ -136,12 +170,24 @@ fn validation_fuhry_heating_by_hand() {
     let q_btu = 865.0 / rn_ft.sqrt() * (rho / 1.225).sqrt() * (v_ft_s / 10000.0).powf(3.5);
     let expect = q_btu * 1.134893179;
     let m = HeatingModel::Fuhry;
-    let got = m.heat_flux_w_cm2(f64x4::splat(m.coefficient(rn_m)), f64x4::splat(rho), f64x4::splat(v_km_s)).to_array()[0];
+    let got = m
+        .heat_flux_w_cm2(
+            f64x4::splat(m.coefficient(rn_m)),
+            f64x4::splat(rho),
+            f64x4::splat(v_km_s),
+        )
+        .to_array()[0];
     assert!(rel(got, expect) < 1e-13, "{got} vs {expect}");
     // Sutton-Graves: q = k sqrt(rho/Rn) V^3 (SI) in W/m^2 -> /1e4.
     let sg = HeatingModel::SuttonGraves;
     let expect = 1.9027e-4 * (rho / rn_m).sqrt() * (v_km_s * 1000.0).powi(3) / 1e4;
-    let got = sg.heat_flux_w_cm2(f64x4::splat(sg.coefficient(rn_m)), f64x4::splat(rho), f64x4::splat(v_km_s)).to_array()[0];
+    let got = sg
+        .heat_flux_w_cm2(
+            f64x4::splat(sg.coefficient(rn_m)),
+            f64x4::splat(rho),
+            f64x4::splat(v_km_s),
+        )
+        .to_array()[0];
     assert!(rel(got, expect) < 1e-13);
 }
 
@@ -151,7 +197,14 @@ fn validation_fuhry_vs_sutton_graves_ratio() {
     let ratio = |v: f64| {
         let f = HeatingModel::Fuhry;
         let s = HeatingModel::SuttonGraves;
-        let q = |m: HeatingModel| m.heat_flux_w_cm2(f64x4::splat(m.coefficient(1.125)), f64x4::splat(1e-4), f64x4::splat(v)).to_array()[0];
+        let q = |m: HeatingModel| {
+            m.heat_flux_w_cm2(
+                f64x4::splat(m.coefficient(1.125)),
+                f64x4::splat(1e-4),
+                f64x4::splat(v),
+            )
+            .to_array()[0]
+        };
         q(f) / q(s)
     };
     assert!((ratio(4.0) - 1.04).abs() < 0.01, "{}", ratio(4.0));
@@ -167,8 +220,20 @@ fn validation_aerodynamic_forces_geometry() {
     let ld = 1.5;
     let acc = |bank_deg: f64| {
         let b = f64x4::splat(bank_deg.to_radians());
-        let (s, c) = (f64x4::new(b.to_array().map(f64::sin)), f64x4::new(b.to_array().map(f64::cos)));
-        aero::acceleration(r, v, f64x4::splat(0.2), f64x4::splat(q_over_beta), f64x4::splat(ld), c, s).lane(0)
+        let (s, c) = (
+            f64x4::new(b.to_array().map(f64::sin)),
+            f64x4::new(b.to_array().map(f64::cos)),
+        );
+        aero::acceleration(
+            r,
+            v,
+            f64x4::splat(0.2),
+            f64x4::splat(q_over_beta),
+            f64x4::splat(ld),
+            c,
+            s,
+        )
+        .lane(0)
     };
     let a0 = acc(0.0); // full lift up: lift along +x (up), drag along -y
     assert!((a0[0] - ld * q_over_beta * 1e-3).abs() < 1e-15);
@@ -187,9 +252,18 @@ fn validation_aerodynamic_forces_geometry() {
 fn validation_rk4_is_fourth_order_on_a_kepler_orbit() {
     // Vacuum, point mass: integrate a quarter of an eccentric orbit at two steps; the error
     // against the analytic Kepler solution must fall by ~2^4 = 16 when the step halves.
-    let p = Planet { j2: 0.0, omega_rad_s: 0.0, ..mars() };
+    let p = Planet {
+        j2: 0.0,
+        omega_rad_s: 0.0,
+        ..mars()
+    };
     let atm = cospar();
-    let dy = eom::Dynamics { planet: p, atmosphere: &atm, atmosphere_enabled: false, heating: HeatingModel::Fuhry };
+    let dy = eom::Dynamics {
+        planet: p,
+        atmosphere: &atm,
+        atmosphere_enabled: false,
+        heating: HeatingModel::Fuhry,
+    };
     let params = LaneParams {
         inv_beta_m2_kg: f64x4::splat(1e-3),
         lift_to_drag: f64x4::ZERO,
@@ -204,7 +278,11 @@ fn validation_rk4_is_fourth_order_on_a_kepler_orbit() {
     let vp = (p.mu_km3_s2 * (2.0 / rp - 1.0 / a)).sqrt();
     let period = 2.0 * std::f64::consts::PI * (a.powi(3) / p.mu_km3_s2).sqrt();
     let err = |h: f64| {
-        let mut y = State { r: V3::splat([rp, 0.0, 0.0]), v: V3::splat([0.0, vp, 0.0]), heat_load_j_cm2: f64x4::ZERO };
+        let mut y = State {
+            r: V3::splat([rp, 0.0, 0.0]),
+            v: V3::splat([0.0, vp, 0.0]),
+            heat_load_j_cm2: f64x4::ZERO,
+        };
         let n = (period / 2.0 / h).round() as usize;
         let hh = period / 2.0 / n as f64;
         for _ in 0..n {
@@ -216,5 +294,8 @@ fn validation_rk4_is_fourth_order_on_a_kepler_orbit() {
     };
     let (e1, e2) = (err(40.0), err(20.0));
     let order = (e1 / e2).log2();
-    assert!((order - 4.0).abs() < 0.3, "observed order {order} (errors {e1} km, {e2} km)");
+    assert!(
+        (order - 4.0).abs() < 0.3,
+        "observed order {order} (errors {e1} km, {e2} km)"
+    );
 }

@@ -35,7 +35,8 @@ impl BatchStats {
     }
     /// The same for the predictor's steps.
     pub fn predictor_utilization(&self) -> f64 {
-        self.predictor_lane_steps as f64 / (self.predictor_group_steps as f64 * aerocap_kernels::LANES as f64)
+        self.predictor_lane_steps as f64
+            / (self.predictor_group_steps as f64 * aerocap_kernels::LANES as f64)
     }
 }
 
@@ -43,7 +44,9 @@ pub fn resolve_threads(requested: usize) -> usize {
     if requested > 0 {
         requested
     } else {
-        std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
     }
 }
 

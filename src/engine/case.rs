@@ -5,9 +5,14 @@ use std::sync::Arc;
 /// Open-loop bank program. Bank is held constant over each integration step.
 #[derive(Debug, Clone, PartialEq)]
 pub enum BankProgram {
-    Constant { bank_rad: f64 },
+    Constant {
+        bank_rad: f64,
+    },
     /// Piecewise-constant: `bank_rad[i]` from `time_s[i]` until `time_s[i + 1]`.
-    Schedule { time_s: Arc<[f64]>, bank_rad: Arc<[f64]> },
+    Schedule {
+        time_s: Arc<[f64]>,
+        bank_rad: Arc<[f64]>,
+    },
     /// Closed loop: PredGuid with the run's `RunConfig::predguid` constants.
     PredGuid,
 }

@@ -2,7 +2,10 @@
 
 use crate::guidance::predguid::PredGuidParams;
 use crate::scenario::{AtmosphereKind, GuidanceMode, HeatingKind, Scenario};
-use aerocap_kernels::{AtmosphereError, AtmosphereModel, Cospar, ExponentialBand, HeatingModel, Planet, TabulatedAtmosphere};
+use aerocap_kernels::{
+    AtmosphereError, AtmosphereModel, Cospar, ExponentialBand, HeatingModel, Planet,
+    TabulatedAtmosphere,
+};
 use serde::Deserialize;
 use thiserror::Error;
 
@@ -61,7 +64,8 @@ struct BandFile {
 
 /// The thesis COSPAR model with the given interface altitude.
 pub fn cospar_thesis(interface_altitude_km: f64) -> Result<Cospar, RunConfigError> {
-    let f: CosparFile = toml::from_str(COSPAR_THESIS_TOML).map_err(|e| RunConfigError::CosparData(e.to_string()))?;
+    let f: CosparFile = toml::from_str(COSPAR_THESIS_TOML)
+        .map_err(|e| RunConfigError::CosparData(e.to_string()))?;
     let bands = f
         .band
         .into_iter()
@@ -77,9 +81,20 @@ pub fn cospar_thesis(interface_altitude_km: f64) -> Result<Cospar, RunConfigErro
 
 /// Parse a density table: CSV with a header naming `altitude_km,density_kg_m3` and
 /// optionally `temperature_k`, `speed_of_sound_m_s`; `#` starts a comment line.
-pub fn parse_table_csv(text: &str, interface_altitude_km: f64) -> Result<TabulatedAtmosphere, String> {
-    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with('#'));
-    let header: Vec<String> = lines.next().ok_or("empty file")?.split(',').map(|s| s.trim().to_string()).collect();
+pub fn parse_table_csv(
+    text: &str,
+    interface_altitude_km: f64,
+) -> Result<TabulatedAtmosphere, String> {
+    let mut lines = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'));
+    let header: Vec<String> = lines
+        .next()
+        .ok_or("empty file")?
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .collect();
     let col = |name: &str| header.iter().position(|h| h == name);
     let ia = col("altitude_km").ok_or("header must name altitude_km")?;
     let id = col("density_kg_m3").ok_or("header must name density_kg_m3")?;
@@ -88,7 +103,11 @@ pub fn parse_table_csv(text: &str, interface_altitude_km: f64) -> Result<Tabulat
     for (n, line) in lines.enumerate() {
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
         let get = |i: usize| -> Result<f64, String> {
-            cells.get(i).ok_or(format!("data row {}: missing column {}", n + 1, header[i]))?.parse::<f64>().map_err(|e| format!("data row {}: {}: {e}", n + 1, header[i]))
+            cells
+                .get(i)
+                .ok_or(format!("data row {}: missing column {}", n + 1, header[i]))?
+                .parse::<f64>()
+                .map_err(|e| format!("data row {}: {}: {e}", n + 1, header[i]))
         };
         alt.push(get(ia)?);
         rho.push(get(id)?);
@@ -99,7 +118,14 @@ pub fn parse_table_csv(text: &str, interface_altitude_km: f64) -> Result<Tabulat
             sos.push(get(i)?);
         }
     }
-    TabulatedAtmosphere::try_new(alt, rho, it.map(|_| temp), is.map(|_| sos), interface_altitude_km).map_err(|e| e.to_string())
+    TabulatedAtmosphere::try_new(
+        alt,
+        rho,
+        it.map(|_| temp),
+        is.map(|_| sos),
+        interface_altitude_km,
+    )
+    .map_err(|e| e.to_string())
 }
 
 impl RunConfig {
@@ -115,8 +141,14 @@ impl RunConfig {
             AtmosphereKind::Cospar => AtmosphereModel::Cospar(cospar_thesis(iface)?),
             AtmosphereKind::Table => {
                 let path = s.atmosphere.table_file.clone();
-                let text = std::fs::read_to_string(&path).map_err(|e| RunConfigError::Table { path: path.clone(), message: e.to_string() })?;
-                AtmosphereModel::Table(parse_table_csv(&text, iface).map_err(|message| RunConfigError::Table { path, message })?)
+                let text = std::fs::read_to_string(&path).map_err(|e| RunConfigError::Table {
+                    path: path.clone(),
+                    message: e.to_string(),
+                })?;
+                AtmosphereModel::Table(
+                    parse_table_csv(&text, iface)
+                        .map_err(|message| RunConfigError::Table { path, message })?,
+                )
             }
         };
         Ok(RunConfig {
@@ -139,7 +171,8 @@ impl RunConfig {
             max_g_load: s.constraints.max_g_load,
             max_heat_flux_w_cm2: s.constraints.max_heat_flux_w_cm2,
             max_heat_load_kj_cm2: s.constraints.max_heat_load_kj_cm2,
-            predguid: (s.guidance.mode == GuidanceMode::Predguid).then(|| PredGuidParams::from_scenario(s)),
+            predguid: (s.guidance.mode == GuidanceMode::Predguid)
+                .then(|| PredGuidParams::from_scenario(s)),
         })
     }
 

@@ -1,14 +1,16 @@
 //! One lane group: four SIMD lanes stepped in lockstep, refilled from a queue of cases.
 
 use super::case::{BankProgram, CaseSpec};
-use crate::guidance::predguid::{predictor, LaneGuidance, Nav, PredGuidParams, Request};
-use glam::DVec3;
 use super::config::{RunConfig, G0_M_S2};
 use super::events;
 use super::record::{LaneSample, Trajectory};
 use super::summary::{summarize, LaneEnd, LaneStatus};
 use super::CaseOutput;
-use aerocap_kernels::{aero, f64x4, rk4, DensityModel, Diagnostics, Dynamics, LaneParams, State, LANES, V3};
+use crate::guidance::predguid::{predictor, LaneGuidance, Nav, PredGuidParams, Request};
+use aerocap_kernels::{
+    aero, f64x4, rk4, DensityModel, Diagnostics, Dynamics, LaneParams, State, LANES, V3,
+};
+use glam::DVec3;
 
 /// Counters for throughput reports.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -85,7 +87,11 @@ impl Lanes {
         let r = cfg.planet.radius_km + 1000.0;
         let v = (cfg.planet.mu_km3_s2 / r).sqrt();
         Lanes {
-            y: State { r: V3::splat([r, 0.0, 0.0]), v: V3::splat([0.0, v, 0.0]), heat_load_j_cm2: f64x4::ZERO },
+            y: State {
+                r: V3::splat([r, 0.0, 0.0]),
+                v: V3::splat([0.0, v, 0.0]),
+                heat_load_j_cm2: f64x4::ZERO,
+            },
             p: LaneParams {
                 inv_beta_m2_kg: f64x4::splat(1e-3),
                 lift_to_drag: f64x4::ZERO,
@@ -113,10 +119,18 @@ impl Lanes {
         set(&mut self.y.v.y, lane, vy);
         set(&mut self.y.v.z, lane, vz);
         set(&mut self.y.heat_load_j_cm2, lane, 0.0);
-        set(&mut self.p.inv_beta_m2_kg, lane, 1.0 / c.ballistic_coefficient_kg_m2);
+        set(
+            &mut self.p.inv_beta_m2_kg,
+            lane,
+            1.0 / c.ballistic_coefficient_kg_m2,
+        );
         set(&mut self.p.lift_to_drag, lane, c.lift_to_drag);
         set(&mut self.p.density_scale, lane, c.density_scale);
-        set(&mut self.p.heat_coeff, lane, cfg.heating.coefficient(c.nose_radius_m));
+        set(
+            &mut self.p.heat_coeff,
+            lane,
+            cfg.heating.coefficient(c.nose_radius_m),
+        );
         self.set_bank(lane, bank_rad);
         set(&mut self.t, lane, 0.0);
         let alt0 = (x * x + y * y + z * z).sqrt() - cfg.planet.radius_km;
@@ -190,7 +204,8 @@ fn guidance_pass<A: DensityModel>(
 ) {
     // Sensed aerodynamic acceleration of the truth (what an accelerometer measures).
     let (a_aero, _) = dy.aero_acceleration(&lanes.y, &lanes.p);
-    let navs: [Option<Nav>; LANES] = std::array::from_fn(|i| at_pass[i].then(|| lanes.nav(dy, i, &a_aero)));
+    let navs: [Option<Nav>; LANES] =
+        std::array::from_fn(|i| at_pass[i].then(|| lanes.nav(dy, i, &a_aero)));
     let mut req: [Request; LANES] = [Request::Done; LANES];
     for lane in 0..LANES {
         if let (Some(nav), Some(s)) = (navs[lane].as_ref(), slots[lane].as_mut()) {
@@ -202,9 +217,13 @@ fn guidance_pass<A: DensityModel>(
         }
     }
     // Prediction rounds: every lane that asks flies in the same masked batch.
-    let mut pp = LaneParams { heat_coeff: f64x4::ZERO, ..lanes.p };
+    let mut pp = LaneParams {
+        heat_coeff: f64x4::ZERO,
+        ..lanes.p
+    };
     loop {
-        let asking: [bool; LANES] = std::array::from_fn(|i| matches!(req[i], Request::Predict { .. }));
+        let asking: [bool; LANES] =
+            std::array::from_fn(|i| matches!(req[i], Request::Predict { .. }));
         if !asking.iter().any(|&a| a) {
             break;
         }
@@ -215,12 +234,23 @@ fn guidance_pass<A: DensityModel>(
                 let (sb, cb) = bank_rad.sin_cos();
                 set(&mut pp.cos_bank, lane, cb);
                 set(&mut pp.sin_bank, lane, sb);
-                set(&mut pp.inv_beta_m2_kg, lane, 1.0 / c.nominal_ballistic_coefficient_kg_m2);
+                set(
+                    &mut pp.inv_beta_m2_kg,
+                    lane,
+                    1.0 / c.nominal_ballistic_coefficient_kg_m2,
+                );
                 set(&mut pp.lift_to_drag, lane, g.lift_to_drag);
                 set(&mut pp.density_scale, lane, g.density_bias);
             }
         }
-        let pred = predictor::predict(dy, &lanes.y, &pp, mask_of(asking), pg.predictor_step_s, pg.predictor_max_time_s);
+        let pred = predictor::predict(
+            dy,
+            &lanes.y,
+            &pp,
+            mask_of(asking),
+            pg.predictor_step_s,
+            pg.predictor_max_time_s,
+        );
         counters.predictor_group_steps += pred.group_steps;
         counters.group_derivative_evals += 4 * pred.group_steps;
         for lane in 0..LANES {
@@ -229,7 +259,8 @@ fn guidance_pass<A: DensityModel>(
                 let s = slots[lane].as_mut().expect("asking lane has a slot");
                 let g = s.guidance.as_mut().expect("asking lane has guidance");
                 let nav = navs[lane].as_ref().expect("asking lane has nav");
-                req[lane] = g.on_prediction(pg, nav, pred.apoapsis_altitude_km[lane], pred.steps[lane]);
+                req[lane] =
+                    g.on_prediction(pg, nav, pred.apoapsis_altitude_km[lane], pred.steps[lane]);
             }
         }
     }
@@ -244,7 +275,11 @@ fn guidance_pass<A: DensityModel>(
 }
 
 /// Fly every case of `cases` to its end; results in input order.
-pub(crate) fn run_chunk(cfg: &RunConfig, cases: &[CaseSpec], counters: &mut GroupCounters) -> Vec<CaseOutput> {
+pub(crate) fn run_chunk(
+    cfg: &RunConfig,
+    cases: &[CaseSpec],
+    counters: &mut GroupCounters,
+) -> Vec<CaseOutput> {
     let k = cfg.lanes_per_group.clamp(1, LANES);
     let dy = Dynamics {
         planet: cfg.planet,
@@ -285,7 +320,9 @@ pub(crate) fn run_chunk(cfg: &RunConfig, cases: &[CaseSpec], counters: &mut Grou
                     ))),
                     _ => None,
                 };
-                let bank = guidance.as_ref().map_or_else(|| c.bank.bank_at_rad(0.0), |g| g.commanded_bank_rad);
+                let bank = guidance
+                    .as_ref()
+                    .map_or_else(|| c.bank.bank_at_rad(0.0), |g| g.commanded_bank_rad);
                 lanes.load(cfg, lane, c, bank);
                 *slot = Some(Slot {
                     case: next,
@@ -311,7 +348,12 @@ pub(crate) fn run_chunk(cfg: &RunConfig, cases: &[CaseSpec], counters: &mut Grou
             counters.idle_lane_steps += active_flags.iter().take(k).filter(|a| !**a).count() as u64;
         }
         let active = mask_of(active_flags);
-        if loaded && slots.iter().any(|s| s.as_ref().is_some_and(|s| s.trajectory.is_some() && s.steps == 0)) {
+        if loaded
+            && slots.iter().any(|s| {
+                s.as_ref()
+                    .is_some_and(|s| s.trajectory.is_some() && s.steps == 0)
+            })
+        {
             let d = dy.diagnostics(&lanes.y, &lanes.p);
             for (lane, slot) in slots.iter_mut().enumerate() {
                 if let Some(s) = slot.as_mut().filter(|s| s.steps == 0) {
@@ -326,7 +368,9 @@ pub(crate) fn run_chunk(cfg: &RunConfig, cases: &[CaseSpec], counters: &mut Grou
         // Closed loop: lanes at a command pass run PredGuid.
         if let Some(p) = pg {
             let at_pass: [bool; LANES] = std::array::from_fn(|i| {
-                slots[i].as_ref().is_some_and(|s| s.guidance.is_some() && s.steps % p.command_every_steps == 0)
+                slots[i]
+                    .as_ref()
+                    .is_some_and(|s| s.guidance.is_some() && s.steps % p.command_every_steps == 0)
             });
             if at_pass.iter().any(|&a| a) {
                 guidance_pass(&dy, p, &mut lanes, &mut slots, cases, at_pass, counters);
@@ -355,12 +399,25 @@ pub(crate) fn run_chunk(cfg: &RunConfig, cases: &[CaseSpec], counters: &mut Grou
         let alt1 = y1.r.norm() - radius;
         let crash = active & alt1.simd_le(f64x4::ZERO);
         let inside = mask_of(lanes.inside);
-        let exit = if detect_exit { active & inside & !crash & alt1.simd_ge(f64x4::splat(iface)) } else { f64x4::ZERO };
+        let exit = if detect_exit {
+            active & inside & !crash & alt1.simd_ge(f64x4::splat(iface))
+        } else {
+            f64x4::ZERO
+        };
         let event = crash | exit;
         let mut t1 = lanes.t + h;
         if event.any() {
             let target = crash.select(f64x4::ZERO, f64x4::splat(iface));
-            let (ye, tau, evals) = events::locate(&dy, &lanes.y, &lanes.p, h, target, d0.altitude_km - target, alt1 - target, event);
+            let (ye, tau, evals) = events::locate(
+                &dy,
+                &lanes.y,
+                &lanes.p,
+                h,
+                target,
+                d0.altitude_km - target,
+                alt1 - target,
+                event,
+            );
             counters.group_derivative_evals += 4 * evals;
             y1 = State::select(event, &ye, &y1);
             t1 = event.select(lanes.t + tau, t1);
@@ -409,7 +466,12 @@ pub(crate) fn run_chunk(cfg: &RunConfig, cases: &[CaseSpec], counters: &mut Grou
                 let bit = 1 << lane;
                 let (status, reason) = if failed_bits & bit != 0 {
                     let t_fail = get(lanes.t, lane) + get(h, lane);
-                    (LaneStatus::Failed, Some(format!("non-finite state in the step ending at t = {t_fail} s")))
+                    (
+                        LaneStatus::Failed,
+                        Some(format!(
+                            "non-finite state in the step ending at t = {t_fail} s"
+                        )),
+                    )
                 } else if crash_bits & bit != 0 {
                     (LaneStatus::Crashed, None)
                 } else if exit_bits & bit != 0 {
@@ -434,9 +496,14 @@ pub(crate) fn run_chunk(cfg: &RunConfig, cases: &[CaseSpec], counters: &mut Grou
                     guidance_predictions: s.guidance.as_ref().map_or(0, |g| g.predictions),
                     predictor_steps: s.guidance.as_ref().map_or(0, |g| g.predictor_steps),
                 };
-                out[s.case] = Some(CaseOutput { summary: summarize(cfg, end), trajectory: s.trajectory });
+                out[s.case] = Some(CaseOutput {
+                    summary: summarize(cfg, end),
+                    trajectory: s.trajectory,
+                });
             }
         }
     }
-    out.into_iter().map(|o| o.expect("every case ran")).collect()
+    out.into_iter()
+        .map(|o| o.expect("every case ran"))
+        .collect()
 }

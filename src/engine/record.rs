@@ -69,7 +69,10 @@ pub(crate) struct LaneSample {
 impl Trajectory {
     pub(crate) fn new(r0: [f64; 3], v0: [f64; 3]) -> Trajectory {
         let n = DVec3::from(r0).cross(DVec3::from(v0)).normalize_or_zero();
-        Trajectory { rows: Vec::new(), plane_normal: n.to_array() }
+        Trajectory {
+            rows: Vec::new(),
+            plane_normal: n.to_array(),
+        }
     }
 
     pub(crate) fn push(&mut self, cfg: &RunConfig, s: &LaneSample) {

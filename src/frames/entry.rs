@@ -20,7 +20,14 @@ fn direction(r: DVec3, fpa: f64, psi: f64) -> DVec3 {
 
 /// Thesis eq. 3.2: planet-relative speed from the inertial speed, with the angles of the
 /// inertial velocity: |V_i d(gamma, psi) - omega r cos(lat) e_east|.
-pub fn thesis_relative_speed_km_s(planet: &Planet, radius_km: f64, lat_rad: f64, inertial_speed_km_s: f64, fpa_rad: f64, heading_rad: f64) -> f64 {
+pub fn thesis_relative_speed_km_s(
+    planet: &Planet,
+    radius_km: f64,
+    lat_rad: f64,
+    inertial_speed_km_s: f64,
+    fpa_rad: f64,
+    heading_rad: f64,
+) -> f64 {
     let vi = inertial_speed_km_s;
     let w = planet.omega_rad_s * radius_km * lat_rad.cos();
     let a = vi * fpa_rad.cos() * heading_rad.sin();
@@ -43,7 +50,14 @@ pub fn entry_state(planet: &Planet, e: &Entry) -> EntryState {
         EntryFrame::Inertial => d * e.inertial_speed_km_s.unwrap_or(f64::NAN),
         EntryFrame::Relative => d * e.relative_speed_km_s.unwrap_or(f64::NAN) + corot,
         EntryFrame::Thesis => {
-            let vrel = thesis_relative_speed_km_s(planet, radius, lat, e.inertial_speed_km_s.unwrap_or(f64::NAN), fpa, psi);
+            let vrel = thesis_relative_speed_km_s(
+                planet,
+                radius,
+                lat,
+                e.inertial_speed_km_s.unwrap_or(f64::NAN),
+                fpa,
+                psi,
+            );
             d * vrel + corot
         }
     };

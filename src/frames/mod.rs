@@ -17,7 +17,11 @@ use glam::DVec3;
 pub fn local_basis(r: DVec3) -> (DVec3, DVec3, DVec3) {
     let up = r.normalize();
     let east = DVec3::new(-r.y, r.x, 0.0);
-    let east = if east.length_squared() > 0.0 { east.normalize() } else { DVec3::Y };
+    let east = if east.length_squared() > 0.0 {
+        east.normalize()
+    } else {
+        DVec3::Y
+    };
     let north = up.cross(east);
     (up, east, north)
 }

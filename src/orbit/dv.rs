@@ -28,7 +28,14 @@ pub struct PostCaptureDv {
 }
 
 /// Budget from the capture orbit (rp, ra) to the target (rp_t, ra_t), with wedge angle `eps`.
-pub fn post_capture_dv(mu: f64, rp_km: f64, ra_km: f64, rp_target_km: f64, ra_target_km: f64, wedge_rad: f64) -> PostCaptureDv {
+pub fn post_capture_dv(
+    mu: f64,
+    rp_km: f64,
+    ra_km: f64,
+    rp_target_km: f64,
+    ra_target_km: f64,
+    wedge_rad: f64,
+) -> PostCaptureDv {
     let a1 = 0.5 * (ra_km + rp_km);
     let a2 = 0.5 * (ra_km + rp_target_km);
     let va1 = vis_viva_km_s(mu, ra_km, a1);

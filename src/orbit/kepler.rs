@@ -31,9 +31,17 @@ impl Elements {
         let p = h.length_squared() / mu_km3_s2;
         let a = -mu_km3_s2 / (2.0 * energy);
         let rp = p / (1.0 + e);
-        let ra = if e < 1.0 && energy < 0.0 { Some(a * (1.0 + e)) } else { None };
+        let ra = if e < 1.0 && energy < 0.0 {
+            Some(a * (1.0 + e))
+        } else {
+            None
+        };
         let inc = (h.z / h.length()).clamp(-1.0, 1.0).acos();
-        let cos_nu = if e > 1e-12 { (e_vec.dot(r) / (e * rn)).clamp(-1.0, 1.0) } else { 1.0 };
+        let cos_nu = if e > 1e-12 {
+            (e_vec.dot(r) / (e * rn)).clamp(-1.0, 1.0)
+        } else {
+            1.0
+        };
         let mut nu = cos_nu.acos();
         if r.dot(v) < 0.0 {
             nu = 2.0 * PI - nu;
@@ -57,7 +65,8 @@ impl Elements {
 
     /// Orbital period, s (elliptic only).
     pub fn period_s(&self) -> Option<f64> {
-        self.is_elliptic().then(|| 2.0 * PI * (self.semi_major_axis_km.powi(3) / self.mu).sqrt())
+        self.is_elliptic()
+            .then(|| 2.0 * PI * (self.semi_major_axis_km.powi(3) / self.mu).sqrt())
     }
 
     /// Time from this state to the next apoapsis passage, s (elliptic only), by Kepler's

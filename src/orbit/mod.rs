@@ -4,5 +4,5 @@
 mod dv;
 mod kepler;
 
-pub use dv::{post_capture_dv, plane_change_dv_km_s, PostCaptureDv};
+pub use dv::{plane_change_dv_km_s, post_capture_dv, PostCaptureDv};
 pub use kepler::Elements;

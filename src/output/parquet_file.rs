@@ -45,22 +45,41 @@ impl Column {
 }
 
 fn tmp_path(path: &Path) -> PathBuf {
-    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    let mut name = path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
     name.push(format!(".tmp-{}", std::process::id()));
     path.with_file_name(name)
 }
 
 /// Write `columns` as one Parquet file with key-value `metadata`, atomically: the data goes
 /// to `<path>.tmp-<pid>` and is renamed over `path` only once complete.
-pub fn write_parquet_atomic(path: &Path, columns: Vec<Column>, metadata: &[(String, String)]) -> Result<(), OutputError> {
+pub fn write_parquet_atomic(
+    path: &Path,
+    columns: Vec<Column>,
+    metadata: &[(String, String)],
+) -> Result<(), OutputError> {
     let p = path.display().to_string();
-    let io = |e: std::io::Error| OutputError::Io { path: p.clone(), message: e.to_string() };
-    let pq = |e: parquet::errors::ParquetError| OutputError::Parquet { path: p.clone(), message: e.to_string() };
+    let io = |e: std::io::Error| OutputError::Io {
+        path: p.clone(),
+        message: e.to_string(),
+    };
+    let pq = |e: parquet::errors::ParquetError| OutputError::Parquet {
+        path: p.clone(),
+        message: e.to_string(),
+    };
     let fields: Vec<Field> = columns.iter().map(Column::field).collect();
     let schema = Arc::new(Schema::new(fields));
     let arrays: Vec<ArrayRef> = columns.into_iter().map(Column::array).collect();
-    let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| OutputError::Parquet { path: p.clone(), message: e.to_string() })?;
-    let kv = metadata.iter().map(|(k, v)| KeyValue::new(k.clone(), v.clone())).collect();
+    let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| OutputError::Parquet {
+        path: p.clone(),
+        message: e.to_string(),
+    })?;
+    let kv = metadata
+        .iter()
+        .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+        .collect();
     let props = WriterProperties::builder()
         .set_compression(Compression::SNAPPY)
         .set_key_value_metadata(Some(kv))

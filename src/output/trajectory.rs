@@ -6,7 +6,10 @@ use std::path::Path;
 pub fn trajectory_columns(t: &Trajectory) -> Vec<Column> {
     macro_rules! col {
         ($name:ident) => {
-            Column::F64(stringify!($name), t.rows.iter().map(|r| Some(r.$name)).collect())
+            Column::F64(
+                stringify!($name),
+                t.rows.iter().map(|r| Some(r.$name)).collect(),
+            )
         };
     }
     vec![
@@ -20,7 +23,10 @@ pub fn trajectory_columns(t: &Trajectory) -> Vec<Column> {
         col!(flight_path_angle_deg),
         col!(heading_deg),
         col!(bank_deg),
-        Column::Str("phase", t.rows.iter().map(|r| r.phase.to_string()).collect()),
+        Column::Str(
+            "phase",
+            t.rows.iter().map(|r| r.phase.to_string()).collect(),
+        ),
         col!(desired_bank_deg),
         col!(commanded_bank_deg),
         col!(predicted_apoapsis_km),
@@ -41,6 +47,10 @@ pub fn trajectory_columns(t: &Trajectory) -> Vec<Column> {
     ]
 }
 
-pub fn write_trajectory(path: &Path, t: &Trajectory, metadata: &[(String, String)]) -> Result<(), OutputError> {
+pub fn write_trajectory(
+    path: &Path,
+    t: &Trajectory,
+    metadata: &[(String, String)],
+) -> Result<(), OutputError> {
     write_parquet_atomic(path, trajectory_columns(t), metadata)
 }

@@ -12,14 +12,22 @@ pub enum ScenarioError {
     #[error("{field}: {message}")]
     Type { field: String, message: String },
     #[error("{field} = {value}: allowed range {allowed}")]
-    OutOfRange { field: String, value: String, allowed: String },
+    OutOfRange {
+        field: String,
+        value: String,
+        allowed: String,
+    },
     #[error("--set {arg}: {reason}")]
     BadOverride { arg: String, reason: String },
 }
 
 impl ScenarioError {
     pub fn range(field: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
-        ScenarioError::OutOfRange { field: field.to_string(), value: value.to_string(), allowed: allowed.to_string() }
+        ScenarioError::OutOfRange {
+            field: field.to_string(),
+            value: value.to_string(),
+            allowed: allowed.to_string(),
+        }
     }
     /// The field this error is about (empty for syntax errors).
     pub fn field(&self) -> &str {

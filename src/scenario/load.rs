@@ -20,11 +20,16 @@ pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Scenario, ScenarioEr
 
 fn parse_table(text: &str) -> Result<toml::Table, ScenarioError> {
     text.parse::<toml::Table>()
-        .map_err(|e| ScenarioError::Syntax { message: e.to_string().trim().replace('\n', " ") })
+        .map_err(|e| ScenarioError::Syntax {
+            message: e.to_string().trim().replace('\n', " "),
+        })
 }
 
 /// Defaults <- user TOML text <- overrides, then type and range checks.
-pub fn parse_with_overrides(user_toml: Option<&str>, sets: &[String]) -> Result<Scenario, ScenarioError> {
+pub fn parse_with_overrides(
+    user_toml: Option<&str>,
+    sets: &[String],
+) -> Result<Scenario, ScenarioError> {
     let mut base = parse_table(DEFAULT_SCENARIO_TOML)?;
     let predguid = parse_table(PREDGUID_TOML)?;
     if let Some(toml::Value::Table(g)) = base.get_mut("guidance") {
@@ -69,11 +74,18 @@ fn unknown_section(section: &str, base: &toml::Table) -> ScenarioError {
 /// Apply one `section.key=value`. The value is read as a TOML value (number, bool, array,
 /// quoted string, `nan`); anything that is not valid TOML is taken as a bare string.
 pub fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), ScenarioError> {
-    let bad = |reason: &str| ScenarioError::BadOverride { arg: arg.to_string(), reason: reason.to_string() };
-    let (key, raw) = arg.split_once('=').ok_or_else(|| bad("expected section.key=value"))?;
+    let bad = |reason: &str| ScenarioError::BadOverride {
+        arg: arg.to_string(),
+        reason: reason.to_string(),
+    };
+    let (key, raw) = arg
+        .split_once('=')
+        .ok_or_else(|| bad("expected section.key=value"))?;
     let key = key.trim();
     let raw = raw.trim();
-    let (section, field) = key.split_once('.').ok_or_else(|| bad("the key must be section.key, e.g. entry.altitude_km"))?;
+    let (section, field) = key
+        .split_once('.')
+        .ok_or_else(|| bad("the key must be section.key, e.g. entry.altitude_km"))?;
     if field.contains('.') || section.is_empty() || field.is_empty() {
         return Err(bad("the key must be section.key, e.g. entry.altitude_km"));
     }
@@ -81,7 +93,9 @@ pub fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), Scenario
         return Err(bad("empty value"));
     }
     let value = match format!("v = {raw}").parse::<toml::Table>() {
-        Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(raw.to_string())),
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or(toml::Value::String(raw.to_string())),
         Err(_) => toml::Value::String(raw.to_string()),
     };
     let all = table.clone();
@@ -98,10 +112,20 @@ fn deserialize(table: toml::Table) -> Result<Scenario, ScenarioError> {
     let value = toml::Value::Table(table);
     serde_path_to_error::deserialize::<_, Scenario>(value).map_err(|e| {
         let path = e.path().to_string();
-        let msg = e.inner().to_string().lines().next().unwrap_or("").trim().to_string();
+        let msg = e
+            .inner()
+            .to_string()
+            .lines()
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_string();
         if let Some(rest) = msg.strip_prefix("unknown field `") {
             let (name, allowed) = rest.split_once('`').unwrap_or((rest, ""));
-            let allowed = allowed.trim_start_matches(", expected ").trim_start_matches("one of ").replace('`', "");
+            let allowed = allowed
+                .trim_start_matches(", expected ")
+                .trim_start_matches("one of ")
+                .replace('`', "");
             let field = if path.is_empty() || path == "." {
                 name.to_string()
             } else if path.ends_with(name) {
@@ -111,7 +135,10 @@ fn deserialize(table: toml::Table) -> Result<Scenario, ScenarioError> {
             };
             ScenarioError::UnknownKey { field, allowed }
         } else {
-            ScenarioError::Type { field: path, message: msg }
+            ScenarioError::Type {
+                field: path,
+                message: msg,
+            }
         }
     })
 }

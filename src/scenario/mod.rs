@@ -194,6 +194,7 @@ impl Scenario {
 
     /// The scenario as TOML (for `aerocap scenario` and Parquet metadata).
     pub fn to_toml(&self) -> String {
-        toml::to_string(self).unwrap_or_else(|e| format!("# scenario could not be serialised: {e}\n"))
+        toml::to_string(self)
+            .unwrap_or_else(|e| format!("# scenario could not be serialised: {e}\n"))
     }
 }

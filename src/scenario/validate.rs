@@ -6,13 +6,31 @@ struct Check;
 
 impl Check {
     /// Finite and inside (lo, hi) with the given openness.
-    fn range(field: &str, v: f64, lo: f64, hi: f64, lo_open: bool, hi_open: bool, unit: &str) -> Result<(), ScenarioError> {
+    fn range(
+        field: &str,
+        v: f64,
+        lo: f64,
+        hi: f64,
+        lo_open: bool,
+        hi_open: bool,
+        unit: &str,
+    ) -> Result<(), ScenarioError> {
         let lo_ok = if lo_open { v > lo } else { v >= lo };
         let hi_ok = if hi_open { v < hi } else { v <= hi };
         if v.is_finite() && lo_ok && hi_ok {
             return Ok(());
         }
-        let fmt = |x: f64| if x.is_infinite() { if x > 0.0 { "inf".to_string() } else { "-inf".to_string() } } else { format!("{x}") };
+        let fmt = |x: f64| {
+            if x.is_infinite() {
+                if x > 0.0 {
+                    "inf".to_string()
+                } else {
+                    "-inf".to_string()
+                }
+            } else {
+                format!("{x}")
+            }
+        };
         let allowed = format!(
             "{}{}, {}{}{}{}",
             if lo_open { "(" } else { "[" },
@@ -38,47 +56,147 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
     let p = &s.planet;
     Check::positive("planet.radius_km", p.radius_km, "km")?;
     Check::positive("planet.mu_km3_s2", p.mu_km3_s2, "km^3/s^2")?;
-    Check::range("planet.rotation_rate_rad_s", p.rotation_rate_rad_s, -1e-2, 1e-2, false, false, "rad/s")?;
+    Check::range(
+        "planet.rotation_rate_rad_s",
+        p.rotation_rate_rad_s,
+        -1e-2,
+        1e-2,
+        false,
+        false,
+        "rad/s",
+    )?;
     Check::range("planet.j2", p.j2, -0.1, 0.1, false, false, "")?;
 
     let a = &s.atmosphere;
-    Check::positive("atmosphere.interface_altitude_km", a.interface_altitude_km, "km")?;
-    Check::range("atmosphere.density_scale", a.density_scale, 0.0, 100.0, false, false, "")?;
+    Check::positive(
+        "atmosphere.interface_altitude_km",
+        a.interface_altitude_km,
+        "km",
+    )?;
+    Check::range(
+        "atmosphere.density_scale",
+        a.density_scale,
+        0.0,
+        100.0,
+        false,
+        false,
+        "",
+    )?;
     if a.model == AtmosphereKind::Table && a.table_file.trim().is_empty() {
-        return Err(ScenarioError::range("atmosphere.table_file", "\"\"", "a CSV file path when atmosphere.model = \"table\""));
+        return Err(ScenarioError::range(
+            "atmosphere.table_file",
+            "\"\"",
+            "a CSV file path when atmosphere.model = \"table\"",
+        ));
     }
 
     let e = &s.entry;
-    let top = if a.enabled { a.interface_altitude_km } else { inf };
+    let top = if a.enabled {
+        a.interface_altitude_km
+    } else {
+        inf
+    };
     if a.enabled {
-        Check::range("entry.altitude_km", e.altitude_km, 0.0, top, true, false, "km (above the surface, at or below atmosphere.interface_altitude_km)")?;
+        Check::range(
+            "entry.altitude_km",
+            e.altitude_km,
+            0.0,
+            top,
+            true,
+            false,
+            "km (above the surface, at or below atmosphere.interface_altitude_km)",
+        )?;
     } else {
         Check::positive("entry.altitude_km", e.altitude_km, "km (above the surface)")?;
     }
     match e.frame {
         EntryFrame::Relative => match e.relative_speed_km_s {
-            Some(v) => Check::range("entry.relative_speed_km_s", v, 0.0, 100.0, true, false, "km/s")?,
-            None => return Err(ScenarioError::range("entry.relative_speed_km_s", "missing", "(0, 100] km/s, required when entry.frame = \"relative\"")),
+            Some(v) => Check::range(
+                "entry.relative_speed_km_s",
+                v,
+                0.0,
+                100.0,
+                true,
+                false,
+                "km/s",
+            )?,
+            None => {
+                return Err(ScenarioError::range(
+                    "entry.relative_speed_km_s",
+                    "missing",
+                    "(0, 100] km/s, required when entry.frame = \"relative\"",
+                ))
+            }
         },
         EntryFrame::Inertial | EntryFrame::Thesis => match e.inertial_speed_km_s {
-            Some(v) => Check::range("entry.inertial_speed_km_s", v, 0.0, 100.0, true, false, "km/s")?,
-            None => return Err(ScenarioError::range("entry.inertial_speed_km_s", "missing", "(0, 100] km/s, required when entry.frame is \"inertial\" or \"thesis\"")),
+            Some(v) => Check::range(
+                "entry.inertial_speed_km_s",
+                v,
+                0.0,
+                100.0,
+                true,
+                false,
+                "km/s",
+            )?,
+            None => {
+                return Err(ScenarioError::range(
+                    "entry.inertial_speed_km_s",
+                    "missing",
+                    "(0, 100] km/s, required when entry.frame is \"inertial\" or \"thesis\"",
+                ))
+            }
         },
     }
-    Check::range("entry.flight_path_angle_deg", e.flight_path_angle_deg, -90.0, 90.0, true, true, "deg")?;
+    Check::range(
+        "entry.flight_path_angle_deg",
+        e.flight_path_angle_deg,
+        -90.0,
+        90.0,
+        true,
+        true,
+        "deg",
+    )?;
     Check::finite("entry.heading_deg", e.heading_deg, "deg")?;
-    Check::range("entry.latitude_deg", e.latitude_deg, -90.0, 90.0, true, true, "deg")?;
+    Check::range(
+        "entry.latitude_deg",
+        e.latitude_deg,
+        -90.0,
+        90.0,
+        true,
+        true,
+        "deg",
+    )?;
     Check::finite("entry.longitude_deg", e.longitude_deg, "deg")?;
 
     let v = &s.vehicle;
     Check::positive("vehicle.mass_kg", v.mass_kg, "kg")?;
     Check::positive("vehicle.reference_area_m2", v.reference_area_m2, "m^2")?;
-    Check::positive("vehicle.ballistic_coefficient_kg_m2", v.ballistic_coefficient_kg_m2, "kg/m^2")?;
-    Check::range("vehicle.lift_to_drag", v.lift_to_drag, 0.0, 10.0, false, false, "")?;
+    Check::positive(
+        "vehicle.ballistic_coefficient_kg_m2",
+        v.ballistic_coefficient_kg_m2,
+        "kg/m^2",
+    )?;
+    Check::range(
+        "vehicle.lift_to_drag",
+        v.lift_to_drag,
+        0.0,
+        10.0,
+        false,
+        false,
+        "",
+    )?;
     Check::positive("vehicle.nose_radius_m", v.nose_radius_m, "m")?;
 
     let g = &s.guidance;
-    Check::range("guidance.constant_bank_deg", g.constant_bank_deg, -180.0, 180.0, false, false, "deg")?;
+    Check::range(
+        "guidance.constant_bank_deg",
+        g.constant_bank_deg,
+        -180.0,
+        180.0,
+        false,
+        false,
+        "deg",
+    )?;
     if g.mode == GuidanceMode::BankSchedule {
         let n = g.bank_schedule_time_s.len();
         if n == 0 || n != g.bank_schedule_deg.len() {
@@ -89,84 +207,247 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
             ));
         }
         for (i, t) in g.bank_schedule_time_s.iter().enumerate() {
-            let lo = if i == 0 { 0.0 } else { g.bank_schedule_time_s[i - 1] };
-            Check::range(&format!("guidance.bank_schedule_time_s[{i}]"), *t, lo, inf, i > 0, true, "s (increasing from 0)")?;
+            let lo = if i == 0 {
+                0.0
+            } else {
+                g.bank_schedule_time_s[i - 1]
+            };
+            Check::range(
+                &format!("guidance.bank_schedule_time_s[{i}]"),
+                *t,
+                lo,
+                inf,
+                i > 0,
+                true,
+                "s (increasing from 0)",
+            )?;
             if i == 0 && *t != 0.0 {
-                return Err(ScenarioError::range("guidance.bank_schedule_time_s[0]", t, "0 s (the schedule starts at entry)"));
+                return Err(ScenarioError::range(
+                    "guidance.bank_schedule_time_s[0]",
+                    t,
+                    "0 s (the schedule starts at entry)",
+                ));
             }
         }
         for (i, b) in g.bank_schedule_deg.iter().enumerate() {
-            Check::range(&format!("guidance.bank_schedule_deg[{i}]"), *b, -180.0, 180.0, false, false, "deg")?;
+            Check::range(
+                &format!("guidance.bank_schedule_deg[{i}]"),
+                *b,
+                -180.0,
+                180.0,
+                false,
+                false,
+                "deg",
+            )?;
         }
     }
 
     let pos = |f: &str, v: f64, u: &str| Check::positive(&format!("guidance.{f}"), v, u);
-    let rng = |f: &str, v: f64, lo: f64, hi: f64, u: &str| Check::range(&format!("guidance.{f}"), v, lo, hi, false, false, u);
+    let rng = |f: &str, v: f64, lo: f64, hi: f64, u: &str| {
+        Check::range(&format!("guidance.{f}"), v, lo, hi, false, false, u)
+    };
     pos("command_period_s", g.command_period_s, "s")?;
     pos("desired_bank_period_s", g.desired_bank_period_s, "s")?;
     pos("phase_check_period_s", g.phase_check_period_s, "s")?;
     rng("initial_bank_deg", g.initial_bank_deg, 0.0, 180.0, "deg")?;
     rng("bank_min_deg", g.bank_min_deg, 0.0, 180.0, "deg")?;
-    rng("bank_max_deg", g.bank_max_deg, g.bank_min_deg, 180.0, "deg (>= guidance.bank_min_deg)")?;
-    rng("max_bank_rate_deg_s", g.max_bank_rate_deg_s, 0.0, 1000.0, "deg/s (0 = no limit)")?;
-    rng("estimation_min_g_load", g.estimation_min_g_load, 0.0, 100.0, "g")?;
-    rng("guidance_min_g_load", g.guidance_min_g_load, 0.0, 100.0, "g")?;
+    rng(
+        "bank_max_deg",
+        g.bank_max_deg,
+        g.bank_min_deg,
+        180.0,
+        "deg (>= guidance.bank_min_deg)",
+    )?;
+    rng(
+        "max_bank_rate_deg_s",
+        g.max_bank_rate_deg_s,
+        0.0,
+        1000.0,
+        "deg/s (0 = no limit)",
+    )?;
+    rng(
+        "estimation_min_g_load",
+        g.estimation_min_g_load,
+        0.0,
+        100.0,
+        "g",
+    )?;
+    rng(
+        "guidance_min_g_load",
+        g.guidance_min_g_load,
+        0.0,
+        100.0,
+        "g",
+    )?;
     rng("density_filter_gain", g.density_filter_gain, 0.0, 1.0, "")?;
-    rng("lift_to_drag_filter_gain", g.lift_to_drag_filter_gain, 0.0, 1.0, "")?;
-    rng("cruise_altitude_km", g.cruise_altitude_km, 0.0, s.atmosphere.interface_altitude_km, "km")?;
-    pos("energy_natural_frequency_rad_s", g.energy_natural_frequency_rad_s, "rad/s")?;
+    rng(
+        "lift_to_drag_filter_gain",
+        g.lift_to_drag_filter_gain,
+        0.0,
+        1.0,
+        "",
+    )?;
+    rng(
+        "cruise_altitude_km",
+        g.cruise_altitude_km,
+        0.0,
+        s.atmosphere.interface_altitude_km,
+        "km",
+    )?;
+    pos(
+        "energy_natural_frequency_rad_s",
+        g.energy_natural_frequency_rad_s,
+        "rad/s",
+    )?;
     pos("energy_damping_ratio", g.energy_damping_ratio, "")?;
-    pos("energy_max_altitude_error_km", g.energy_max_altitude_error_km, "km")?;
-    rng("phase_check_bank_deg", g.phase_check_bank_deg, 0.0, 180.0, "deg")?;
+    pos(
+        "energy_max_altitude_error_km",
+        g.energy_max_altitude_error_km,
+        "km",
+    )?;
+    rng(
+        "phase_check_bank_deg",
+        g.phase_check_bank_deg,
+        0.0,
+        180.0,
+        "deg",
+    )?;
     pos("phase_check_tolerance_km", g.phase_check_tolerance_km, "km")?;
-    pos("miss_tolerance_km_per_km_s", g.miss_tolerance_km_per_km_s, "km per km/s")?;
+    pos(
+        "miss_tolerance_km_per_km_s",
+        g.miss_tolerance_km_per_km_s,
+        "km per km/s",
+    )?;
     pos("bank_tolerance_deg", g.bank_tolerance_deg, "deg")?;
     if !(1..=100).contains(&g.max_corrector_iterations) {
-        return Err(ScenarioError::range("guidance.max_corrector_iterations", g.max_corrector_iterations, "1 to 100"));
+        return Err(ScenarioError::range(
+            "guidance.max_corrector_iterations",
+            g.max_corrector_iterations,
+            "1 to 100",
+        ));
     }
-    rng("smart_guess_step_deg", g.smart_guess_step_deg, 0.0, 90.0, "deg")?;
-    rng("capture_march_cos_step", g.capture_march_cos_step, 1e-6, 2.0, "")?;
+    rng(
+        "smart_guess_step_deg",
+        g.smart_guess_step_deg,
+        0.0,
+        90.0,
+        "deg",
+    )?;
+    rng(
+        "capture_march_cos_step",
+        g.capture_march_cos_step,
+        1e-6,
+        2.0,
+        "",
+    )?;
     rng("predictor_step_s", g.predictor_step_s, 1e-3, 60.0, "s")?;
     pos("predictor_max_time_s", g.predictor_max_time_s, "s")?;
     rng("lateral_margin", g.lateral_margin, 0.0, 1.0, "")?;
     let t = &s.target;
-    Check::positive("target.periapsis_altitude_km", t.periapsis_altitude_km, "km")?;
-    Check::range("target.apoapsis_altitude_km", t.apoapsis_altitude_km, t.periapsis_altitude_km, inf, false, true, "km (>= target.periapsis_altitude_km)")?;
-    Check::positive("target.apoapsis_tolerance_km", t.apoapsis_tolerance_km, "km")?;
-    Check::range("target.inclination_deg", t.inclination_deg, 0.0, 180.0, false, false, "deg")?;
+    Check::positive(
+        "target.periapsis_altitude_km",
+        t.periapsis_altitude_km,
+        "km",
+    )?;
+    Check::range(
+        "target.apoapsis_altitude_km",
+        t.apoapsis_altitude_km,
+        t.periapsis_altitude_km,
+        inf,
+        false,
+        true,
+        "km (>= target.periapsis_altitude_km)",
+    )?;
+    Check::positive(
+        "target.apoapsis_tolerance_km",
+        t.apoapsis_tolerance_km,
+        "km",
+    )?;
+    Check::range(
+        "target.inclination_deg",
+        t.inclination_deg,
+        0.0,
+        180.0,
+        false,
+        false,
+        "deg",
+    )?;
 
     let c = &s.constraints;
     Check::positive("constraints.max_g_load", c.max_g_load, "g")?;
-    Check::positive("constraints.max_heat_flux_w_cm2", c.max_heat_flux_w_cm2, "W/cm^2")?;
-    Check::positive("constraints.max_heat_load_kj_cm2", c.max_heat_load_kj_cm2, "kJ/cm^2")?;
+    Check::positive(
+        "constraints.max_heat_flux_w_cm2",
+        c.max_heat_flux_w_cm2,
+        "W/cm^2",
+    )?;
+    Check::positive(
+        "constraints.max_heat_load_kj_cm2",
+        c.max_heat_load_kj_cm2,
+        "kJ/cm^2",
+    )?;
 
     let m = &s.sim;
     Check::positive("sim.max_time_s", m.max_time_s, "s")?;
     Check::range("sim.max_time_s", m.max_time_s, 0.0, 1.0e7, true, false, "s")?;
-    Check::range("sim.step_s", m.step_s, 0.0, m.max_time_s, true, false, "s (at most sim.max_time_s)")?;
+    Check::range(
+        "sim.step_s",
+        m.step_s,
+        0.0,
+        m.max_time_s,
+        true,
+        false,
+        "s (at most sim.max_time_s)",
+    )?;
     if m.max_time_s / m.step_s > 1.0e8 {
-        return Err(ScenarioError::range("sim.step_s", m.step_s, "at least sim.max_time_s / 1e8"));
+        return Err(ScenarioError::range(
+            "sim.step_s",
+            m.step_s,
+            "at least sim.max_time_s / 1e8",
+        ));
     }
     if !(1..=4).contains(&m.lanes_per_group) {
-        return Err(ScenarioError::range("sim.lanes_per_group", m.lanes_per_group, "1 to 4"));
+        return Err(ScenarioError::range(
+            "sim.lanes_per_group",
+            m.lanes_per_group,
+            "1 to 4",
+        ));
     }
     if m.threads > 1024 {
-        return Err(ScenarioError::range("sim.threads", m.threads, "0 (all cores) to 1024"));
+        return Err(ScenarioError::range(
+            "sim.threads",
+            m.threads,
+            "0 (all cores) to 1024",
+        ));
     }
 
     let g = &s.guidance;
     if g.mode == GuidanceMode::Predguid {
         // Guidance instants fall on integration steps.
-        for (f, v) in [("command_period_s", g.command_period_s), ("desired_bank_period_s", g.desired_bank_period_s), ("phase_check_period_s", g.phase_check_period_s)] {
+        for (f, v) in [
+            ("command_period_s", g.command_period_s),
+            ("desired_bank_period_s", g.desired_bank_period_s),
+            ("phase_check_period_s", g.phase_check_period_s),
+        ] {
             let n = v / s.sim.step_s;
             if (n - n.round()).abs() > 1e-9 || n.round() < 1.0 {
-                return Err(ScenarioError::range(&format!("guidance.{f}"), v, "a whole multiple of sim.step_s"));
+                return Err(ScenarioError::range(
+                    &format!("guidance.{f}"),
+                    v,
+                    "a whole multiple of sim.step_s",
+                ));
             }
         }
-        for (f, v) in [("desired_bank_period_s", g.desired_bank_period_s), ("phase_check_period_s", g.phase_check_period_s)] {
+        for (f, v) in [
+            ("desired_bank_period_s", g.desired_bank_period_s),
+            ("phase_check_period_s", g.phase_check_period_s),
+        ] {
             let n = v / g.command_period_s;
             if (n - n.round()).abs() > 1e-9 {
-                return Err(ScenarioError::range(&format!("guidance.{f}"), v, "a whole multiple of guidance.command_period_s"));
+                return Err(ScenarioError::range(
+                    &format!("guidance.{f}"),
+                    v,
+                    "a whole multiple of guidance.command_period_s",
+                ));
             }
         }
     }
@@ -174,16 +455,72 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
     let b = &s.budget;
     Check::positive("budget.earth_mu_km3_s2", b.earth_mu_km3_s2, "km^3/s^2")?;
     Check::positive("budget.earth_radius_km", b.earth_radius_km, "km")?;
-    Check::range("budget.earth_parking_altitude_km", b.earth_parking_altitude_km, 0.0, inf, false, true, "km")?;
-    Check::range("budget.earth_v_infinity_km_s", b.earth_v_infinity_km_s, 0.0, inf, false, true, "km/s")?;
-    Check::range("budget.mars_v_infinity_km_s", b.mars_v_infinity_km_s, 0.0, inf, false, true, "km/s")?;
+    Check::range(
+        "budget.earth_parking_altitude_km",
+        b.earth_parking_altitude_km,
+        0.0,
+        inf,
+        false,
+        true,
+        "km",
+    )?;
+    Check::range(
+        "budget.earth_v_infinity_km_s",
+        b.earth_v_infinity_km_s,
+        0.0,
+        inf,
+        false,
+        true,
+        "km/s",
+    )?;
+    Check::range(
+        "budget.mars_v_infinity_km_s",
+        b.mars_v_infinity_km_s,
+        0.0,
+        inf,
+        false,
+        true,
+        "km/s",
+    )?;
     Check::positive("budget.isp_s", b.isp_s, "s")?;
-    Check::finite("budget.exit_apoapsis_altitude_km", b.exit_apoapsis_altitude_km, "km")?;
-    Check::positive("budget.exit_apoapsis_speed_km_s", b.exit_apoapsis_speed_km_s, "km/s")?;
-    Check::range("budget.lateral_dv_km_s", b.lateral_dv_km_s, 0.0, inf, false, true, "km/s")?;
+    Check::finite(
+        "budget.exit_apoapsis_altitude_km",
+        b.exit_apoapsis_altitude_km,
+        "km",
+    )?;
+    Check::positive(
+        "budget.exit_apoapsis_speed_km_s",
+        b.exit_apoapsis_speed_km_s,
+        "km/s",
+    )?;
+    Check::range(
+        "budget.lateral_dv_km_s",
+        b.lateral_dv_km_s,
+        0.0,
+        inf,
+        false,
+        true,
+        "km/s",
+    )?;
     for (i, x) in b.plane_change_inclinations_deg.iter().enumerate() {
-        Check::range(&format!("budget.plane_change_inclinations_deg[{i}]"), *x, 0.0, 180.0, false, false, "deg")?;
+        Check::range(
+            &format!("budget.plane_change_inclinations_deg[{i}]"),
+            *x,
+            0.0,
+            180.0,
+            false,
+            false,
+            "deg",
+        )?;
     }
-    Check::range("budget.time_to_final_orbit_s", b.time_to_final_orbit_s, 0.0, inf, false, true, "s")?;
+    Check::range(
+        "budget.time_to_final_orbit_s",
+        b.time_to_final_orbit_s,
+        0.0,
+        inf,
+        false,
+        true,
+        "s",
+    )?;
     Ok(())
 }

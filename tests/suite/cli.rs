@@ -3,7 +3,10 @@
 use std::process::Command;
 
 fn aerocap(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_aerocap")).args(args).output().expect("run aerocap")
+    Command::new(env!("CARGO_BIN_EXE_aerocap"))
+        .args(args)
+        .output()
+        .expect("run aerocap")
 }
 
 #[test]
@@ -14,9 +17,22 @@ fn validation_cli_simulate_json_is_one_object() {
     assert_eq!(stdout.trim().lines().count(), 1);
     let v: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
     for k in [
-        "outcome", "captured", "apoapsis_altitude_km", "periapsis_altitude_km", "inclination_deg", "exit_time_s",
-        "time_to_apoapsis_s", "min_altitude_km", "peak_g_load", "peak_heat_flux_w_cm2", "heat_load_kj_cm2",
-        "peak_dynamic_pressure_kpa", "dv_periapsis_raise_m_s", "dv_apoapsis_correction_m_s", "dv_plane_change_m_s", "dv_total_m_s",
+        "outcome",
+        "captured",
+        "apoapsis_altitude_km",
+        "periapsis_altitude_km",
+        "inclination_deg",
+        "exit_time_s",
+        "time_to_apoapsis_s",
+        "min_altitude_km",
+        "peak_g_load",
+        "peak_heat_flux_w_cm2",
+        "heat_load_kj_cm2",
+        "peak_dynamic_pressure_kpa",
+        "dv_periapsis_raise_m_s",
+        "dv_apoapsis_correction_m_s",
+        "dv_plane_change_m_s",
+        "dv_total_m_s",
     ] {
         assert!(v.get(k).is_some(), "missing key {k}");
     }
@@ -35,7 +51,10 @@ fn validation_cli_bad_input_exits_with_one_line() {
         assert_eq!(o.status.code(), Some(2), "{args:?}");
         let err = String::from_utf8(o.stderr).unwrap();
         assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
-        assert!(err.starts_with("error: ") && !err.contains("panicked"), "{err}");
+        assert!(
+            err.starts_with("error: ") && !err.contains("panicked"),
+            "{err}"
+        );
     }
 }
 
@@ -48,22 +67,55 @@ fn validation_cli_trajectory_parquet() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let path = dir.join("trajectory.parquet");
-    let names: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
-    assert_eq!(names, vec!["trajectory.parquet".to_string()], "no temporary file left behind");
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        vec!["trajectory.parquet".to_string()],
+        "no temporary file left behind"
+    );
     let r = SerializedFileReader::new(std::fs::File::open(&path).unwrap()).unwrap();
     let md = r.metadata().file_metadata();
     let steps = v["steps"].as_u64().unwrap() as i64;
-    assert_eq!(md.num_rows(), steps + 1, "one row per step plus the entry state");
-    let cols: Vec<String> = md.schema_descr().columns().iter().map(|c| c.name().to_string()).collect();
-    for c in ["time_s", "altitude_km", "bank_deg", "heat_load_kj_cm2", "lateral_speed_km_s", "vz_km_s"] {
+    assert_eq!(
+        md.num_rows(),
+        steps + 1,
+        "one row per step plus the entry state"
+    );
+    let cols: Vec<String> = md
+        .schema_descr()
+        .columns()
+        .iter()
+        .map(|c| c.name().to_string())
+        .collect();
+    for c in [
+        "time_s",
+        "altitude_km",
+        "bank_deg",
+        "heat_load_kj_cm2",
+        "lateral_speed_km_s",
+        "vz_km_s",
+    ] {
         assert!(cols.contains(&c.to_string()), "missing column {c}");
     }
-    for c in ["phase", "desired_bank_deg", "commanded_bank_deg", "predicted_apoapsis_km", "density_bias_estimate"] {
+    for c in [
+        "phase",
+        "desired_bank_deg",
+        "commanded_bank_deg",
+        "predicted_apoapsis_km",
+        "density_bias_estimate",
+    ] {
         assert!(cols.contains(&c.to_string()), "missing guidance column {c}");
     }
     assert_eq!(cols.len(), 28);
     let kv = md.key_value_metadata().unwrap();
-    let toml = kv.iter().find(|k| k.key == "aerocap.scenario_toml").and_then(|k| k.value.clone()).unwrap();
+    let toml = kv
+        .iter()
+        .find(|k| k.key == "aerocap.scenario_toml")
+        .and_then(|k| k.value.clone())
+        .unwrap();
     // The embedded scenario round-trips through the file's metadata.
     let back = aerocap::scenario::parse_with_overrides(Some(&toml), &[]).unwrap();
     assert_eq!(back, aerocap::scenario::Scenario::default_thesis());

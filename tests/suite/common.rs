@@ -8,7 +8,9 @@ pub fn scenario(sets: &[&str]) -> Scenario {
 }
 
 pub fn run(s: &Scenario, record: bool) -> CaseOutput {
-    aerocap::simulate::simulate(s, record).expect("run config").0
+    aerocap::simulate::simulate(s, record)
+        .expect("run config")
+        .0
 }
 
 pub fn config(s: &Scenario) -> RunConfig {

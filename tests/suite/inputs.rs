@@ -11,37 +11,134 @@ fn err(user: Option<&str>, sets: &[&str]) -> ScenarioError {
 fn validation_bad_inputs_are_named() {
     // (overrides, user file, expected field, text the message must contain)
     let table: &[(&[&str], Option<&str>, &str, &str)] = &[
-        (&["entry.altitude_m=100"], None, "entry.altitude_m", "unknown key"),
+        (
+            &["entry.altitude_m=100"],
+            None,
+            "entry.altitude_m",
+            "unknown key",
+        ),
         (&["rocket.thrust_n=5"], None, "rocket", "unknown key"),
-        (&["entry.altitude_km=\"high\""], None, "entry.altitude_km", "invalid type"),
+        (
+            &["entry.altitude_km=\"high\""],
+            None,
+            "entry.altitude_km",
+            "invalid type",
+        ),
         (&["entry.altitude_km=nan"], None, "entry.altitude_km", "NaN"),
         (&["vehicle.mass_kg=-5"], None, "vehicle.mass_kg", "(0, inf)"),
-        (&["vehicle.ballistic_coefficient_kg_m2=-1025"], None, "vehicle.ballistic_coefficient_kg_m2", "(0, inf)"),
-        (&["entry.flight_path_angle_deg=90"], None, "entry.flight_path_angle_deg", "(-90, 90)"),
-        (&["entry.flight_path_angle_deg=-95"], None, "entry.flight_path_angle_deg", "(-90, 90)"),
-        (&["entry.altitude_km=-1"], None, "entry.altitude_km", "above the surface"),
-        (&["entry.altitude_km=200"], None, "entry.altitude_km", "131.1"),
+        (
+            &["vehicle.ballistic_coefficient_kg_m2=-1025"],
+            None,
+            "vehicle.ballistic_coefficient_kg_m2",
+            "(0, inf)",
+        ),
+        (
+            &["entry.flight_path_angle_deg=90"],
+            None,
+            "entry.flight_path_angle_deg",
+            "(-90, 90)",
+        ),
+        (
+            &["entry.flight_path_angle_deg=-95"],
+            None,
+            "entry.flight_path_angle_deg",
+            "(-90, 90)",
+        ),
+        (
+            &["entry.altitude_km=-1"],
+            None,
+            "entry.altitude_km",
+            "above the surface",
+        ),
+        (
+            &["entry.altitude_km=200"],
+            None,
+            "entry.altitude_km",
+            "131.1",
+        ),
         (&["sim.step_s=0"], None, "sim.step_s", "(0, 3000]"),
-        (&["sim.step_s=5000"], None, "sim.step_s", "at most sim.max_time_s"),
-        (&["sim.lanes_per_group=5"], None, "sim.lanes_per_group", "1 to 4"),
+        (
+            &["sim.step_s=5000"],
+            None,
+            "sim.step_s",
+            "at most sim.max_time_s",
+        ),
+        (
+            &["sim.lanes_per_group=5"],
+            None,
+            "sim.lanes_per_group",
+            "1 to 4",
+        ),
         (&["entry.heading_deg=inf"], None, "entry.heading_deg", "inf"),
-        (&["entry.frame=sideways"], None, "entry.frame", "unknown variant"),
-        (&["entry.frame=relative"], None, "entry.relative_speed_km_s", "required"),
-        (&["entry.altitude_km"], None, "entry.altitude_km", "section.key=value"),
-        (&[], Some("[entry]\nspeed_km_s = 5.0\n"), "entry.speed_km_s", "unknown key"),
+        (
+            &["entry.frame=sideways"],
+            None,
+            "entry.frame",
+            "unknown variant",
+        ),
+        (
+            &["entry.frame=relative"],
+            None,
+            "entry.relative_speed_km_s",
+            "required",
+        ),
+        (
+            &["entry.altitude_km"],
+            None,
+            "entry.altitude_km",
+            "section.key=value",
+        ),
+        (
+            &[],
+            Some("[entry]\nspeed_km_s = 5.0\n"),
+            "entry.speed_km_s",
+            "unknown key",
+        ),
         (&[], Some("[entry\naltitude_km = 5"), "", "not valid TOML"),
-        (&["vehicle.lift_to_drag=-0.5"], None, "vehicle.lift_to_drag", "[0, 10]"),
-        (&["target.apoapsis_altitude_km=300"], None, "target.apoapsis_altitude_km", ">= target.periapsis_altitude_km"),
-        (&["atmosphere.density_scale=-1"], None, "atmosphere.density_scale", "[0, 100]"),
-        (&["guidance.mode=bank-schedule", "guidance.bank_schedule_deg=[1.0, 2.0]"], None, "guidance.bank_schedule_deg", "one bank per time"),
+        (
+            &["vehicle.lift_to_drag=-0.5"],
+            None,
+            "vehicle.lift_to_drag",
+            "[0, 10]",
+        ),
+        (
+            &["target.apoapsis_altitude_km=300"],
+            None,
+            "target.apoapsis_altitude_km",
+            ">= target.periapsis_altitude_km",
+        ),
+        (
+            &["atmosphere.density_scale=-1"],
+            None,
+            "atmosphere.density_scale",
+            "[0, 100]",
+        ),
+        (
+            &[
+                "guidance.mode=bank-schedule",
+                "guidance.bank_schedule_deg=[1.0, 2.0]",
+            ],
+            None,
+            "guidance.bank_schedule_deg",
+            "one bank per time",
+        ),
         (&["sim.max_time_s=0"], None, "sim.max_time_s", "(0, inf)"),
-        (&["entry.latitude_deg=90"], None, "entry.latitude_deg", "(-90, 90)"),
+        (
+            &["entry.latitude_deg=90"],
+            None,
+            "entry.latitude_deg",
+            "(-90, 90)",
+        ),
         (&["sim.threads=-1"], None, "sim.threads", "invalid value"),
     ];
     for (sets, user, field, text) in table {
         let e = err(*user, sets);
         let msg = e.to_string();
-        assert_eq!(e.field(), *field, "{sets:?} {user:?}: wrong field in `{msg}`");
+        assert_eq!(
+            e.field(),
+            *field,
+            "{sets:?} {user:?}: wrong field in `{msg}`"
+        );
         assert!(msg.contains(text), "{sets:?}: `{msg}` lacks `{text}`");
         assert!(!msg.contains('\n'), "one line: `{msg}`");
     }
@@ -51,7 +148,13 @@ fn validation_bad_inputs_are_named() {
 #[test]
 fn validation_range_errors_name_the_value() {
     let e = err(None, &["entry.flight_path_angle_deg=95"]);
-    assert_eq!(e.to_string(), "entry.flight_path_angle_deg = 95: allowed range (-90, 90) deg");
+    assert_eq!(
+        e.to_string(),
+        "entry.flight_path_angle_deg = 95: allowed range (-90, 90) deg"
+    );
     let e = err(None, &["vehicle.mass_kg=-5"]);
-    assert_eq!(e.to_string(), "vehicle.mass_kg = -5: allowed range (0, inf) kg");
+    assert_eq!(
+        e.to_string(),
+        "vehicle.mass_kg = -5: allowed range (0, inf) kg"
+    );
 }

@@ -26,8 +26,18 @@ pub fn bits(s: &Summary) -> Vec<u64> {
         o(s.dv_total_m_s),
         s.final_time_s.to_bits(),
     ];
-    v.extend([s.bank_reversals as u64, s.guidance_predictions, s.predictor_steps, o(s.phase_change_time_s)]);
-    v.extend(s.final_position_km.iter().chain(s.final_velocity_km_s.iter()).map(|x| x.to_bits()));
+    v.extend([
+        s.bank_reversals as u64,
+        s.guidance_predictions,
+        s.predictor_steps,
+        o(s.phase_change_time_s),
+    ]);
+    v.extend(
+        s.final_position_km
+            .iter()
+            .chain(s.final_velocity_km_s.iter())
+            .map(|x| x.to_bits()),
+    );
     v
 }
 
@@ -47,7 +57,7 @@ fn varied_cases(base: &Scenario, cfg: &RunConfig, n: usize) -> Vec<CaseSpec> {
             s.guidance.mode = aerocap::scenario::GuidanceMode::ConstantBank;
             if i % 3 == 0 {
                 s.guidance.mode = aerocap::scenario::GuidanceMode::BankSchedule;
-                s.guidance.bank_schedule_time_s = vec![0.0, 60.0 + 100.0 * f(0.7071), 250.0];
+                s.guidance.bank_schedule_time_s = vec![0.0, 60.0 + 100.0 * f(0.707_3), 250.0];
                 s.guidance.bank_schedule_deg = vec![40.0, -120.0 * f(0.3), 10.0];
             } else {
                 s.guidance.constant_bank_deg = -180.0 + 360.0 * f(0.8660);
@@ -61,7 +71,11 @@ fn varied_cases(base: &Scenario, cfg: &RunConfig, n: usize) -> Vec<CaseSpec> {
 }
 
 fn with(cfg: &RunConfig, threads: usize, lanes: usize) -> RunConfig {
-    RunConfig { threads, lanes_per_group: lanes, ..cfg.clone() }
+    RunConfig {
+        threads,
+        lanes_per_group: lanes,
+        ..cfg.clone()
+    }
 }
 
 #[test]
@@ -69,7 +83,10 @@ fn validation_lane_invariance_1000_open_loop_cases() {
     let base = scenario(&[]);
     let cfg = config(&base);
     let cases = varied_cases(&base, &cfg, 1000);
-    let reference: Vec<Vec<u64>> = run_batch(&with(&cfg, 2, 4), &cases).iter().map(|o| bits(&o.summary)).collect();
+    let reference: Vec<Vec<u64>> = run_batch(&with(&cfg, 2, 4), &cases)
+        .iter()
+        .map(|o| bits(&o.summary))
+        .collect();
 
     // Outcomes must be varied for the test to mean anything.
     let outs = run_batch(&with(&cfg, 2, 4), &cases);
@@ -77,26 +94,42 @@ fn validation_lane_invariance_1000_open_loop_cases() {
     assert!(kinds.len() >= 3, "outcomes {kinds:?}");
 
     // 1 thread.
-    let one: Vec<Vec<u64>> = run_batch(&with(&cfg, 1, 4), &cases).iter().map(|o| bits(&o.summary)).collect();
+    let one: Vec<Vec<u64>> = run_batch(&with(&cfg, 1, 4), &cases)
+        .iter()
+        .map(|o| bits(&o.summary))
+        .collect();
     assert!(one == reference, "1 thread differs from 2");
 
     // One active lane per group.
-    let single_lane: Vec<Vec<u64>> = run_batch(&with(&cfg, 2, 1), &cases).iter().map(|o| bits(&o.summary)).collect();
+    let single_lane: Vec<Vec<u64>> = run_batch(&with(&cfg, 2, 1), &cases)
+        .iter()
+        .map(|o| bits(&o.summary))
+        .collect();
     assert!(single_lane == reference, "lanes_per_group 1 differs from 4");
 
     // Shuffled order (a fixed permutation), results mapped back.
-    let perm: Vec<usize> = (0..cases.len()).map(|i| (i * 389 + 17) % cases.len()).collect();
+    let perm: Vec<usize> = (0..cases.len())
+        .map(|i| (i * 389 + 17) % cases.len())
+        .collect();
     let shuffled: Vec<CaseSpec> = perm.iter().map(|&i| cases[i].clone()).collect();
     let out = run_batch(&with(&cfg, 2, 3), &shuffled);
     for (k, &i) in perm.iter().enumerate() {
-        assert_eq!(bits(&out[k].summary), reference[i], "case {i} differs when shuffled");
+        assert_eq!(
+            bits(&out[k].summary),
+            reference[i],
+            "case {i} differs when shuffled"
+        );
     }
 
     // Every case alone.
     let solo = with(&cfg, 1, 4);
     for (i, c) in cases.iter().enumerate() {
         let alone = run_batch(&solo, std::slice::from_ref(c));
-        assert_eq!(bits(&alone[0].summary), reference[i], "case {i} differs when run alone");
+        assert_eq!(
+            bits(&alone[0].summary),
+            reference[i],
+            "case {i} differs when run alone"
+        );
         if c.record {
             // Debug formatting of f64 round-trips exactly (and prints NaN), so equal strings = equal bits.
             let same = format!("{:?}", alone[0].trajectory) == format!("{:?}", outs[i].trajectory);
@@ -114,10 +147,17 @@ fn validation_nonfinite_lane_fails_alone() {
     let out = run_batch(&with(&cfg, 1, 4), &cases);
     assert_eq!(out[2].summary.outcome, aerocap::engine::Outcome::Failed);
     let reason = out[2].summary.failure_reason.as_deref().unwrap();
-    assert!(reason.contains("non-finite") && reason.contains("t = 0.5 s"), "{reason}");
+    assert!(
+        reason.contains("non-finite") && reason.contains("t = 0.5 s"),
+        "{reason}"
+    );
     for i in [0, 1, 3] {
         let alone = run_batch(&with(&cfg, 1, 4), std::slice::from_ref(&cases[i]));
-        assert_eq!(bits(&out[i].summary), bits(&alone[0].summary), "neighbour {i} poisoned");
+        assert_eq!(
+            bits(&out[i].summary),
+            bits(&alone[0].summary),
+            "neighbour {i} poisoned"
+        );
         assert_ne!(out[i].summary.outcome, aerocap::engine::Outcome::Failed);
     }
 }
@@ -125,13 +165,28 @@ fn validation_nonfinite_lane_fails_alone() {
 #[test]
 fn validation_events_are_located_inside_the_step() {
     // Crash at altitude 0 and exit at the interface, not at step boundaries.
-    let crash = run(&scenario(&["guidance.mode=constant-bank", "guidance.constant_bank_deg=180"]), false).summary;
+    let crash = run(
+        &scenario(&[
+            "guidance.mode=constant-bank",
+            "guidance.constant_bank_deg=180",
+        ]),
+        false,
+    )
+    .summary;
     assert_eq!(crash.outcome, aerocap::engine::Outcome::Crash);
     let r = glam::DVec3::from(crash.final_position_km).length();
-    assert!((r - R_MARS).abs() < 1e-5, "crash altitude {} km", r - R_MARS);
+    assert!(
+        (r - R_MARS).abs() < 1e-5,
+        "crash altitude {} km",
+        r - R_MARS
+    );
     assert!(crash.final_time_s.fract() != 0.0 && crash.final_time_s.fract() != 0.5);
     let exit = run(&scenario(&["guidance.mode=constant-bank"]), false).summary;
     let r = glam::DVec3::from(exit.final_position_km).length();
-    assert!((r - R_MARS - 131.1).abs() < 1e-5, "exit altitude {} km", r - R_MARS);
+    assert!(
+        (r - R_MARS - 131.1).abs() < 1e-5,
+        "exit altitude {} km",
+        r - R_MARS
+    );
     assert_eq!(exit.exit_time_s, Some(exit.final_time_s));
 }

@@ -12,15 +12,23 @@ fn params() -> PredGuidParams {
 /// Successive targeting passes (as at successive 0.5 Hz cycles), each starting from the last
 /// pass's bank, until a pass accepts a prediction within tolerance or saturates; returns the
 /// final c, the predictions of every pass, and the passes used.
-fn passes(p: &PredGuidParams, speed: f64, start: f64, max_passes: usize, apo: impl Fn(f64) -> f64) -> (f64, Vec<f64>, usize) {
+fn passes(
+    p: &PredGuidParams,
+    speed: f64,
+    start: f64,
+    max_passes: usize,
+    apo: impl Fn(f64) -> f64,
+) -> (f64, Vec<f64>, usize) {
     let mut c = start;
     let mut all = vec![];
     for k in 1..=max_passes {
         let (x, tried) = solve(p, speed, c, &apo);
         all.extend(tried);
         c = x;
-        let ok = (apo(c) - p.target_apoapsis_altitude_km).abs() < p.miss_tolerance_km_per_km_s * speed;
-        let sat = (c - p.bank_min_rad.cos()).abs() < 1e-12 || (c - p.bank_max_rad.cos()).abs() < 1e-12;
+        let ok =
+            (apo(c) - p.target_apoapsis_altitude_km).abs() < p.miss_tolerance_km_per_km_s * speed;
+        let sat =
+            (c - p.bank_min_rad.cos()).abs() < 1e-12 || (c - p.bank_max_rad.cos()).abs() < 1e-12;
         if ok || sat {
             return (c, all, k);
         }
@@ -52,8 +60,14 @@ fn validation_corrector_converges_on_a_linear_response() {
     // First run is the last guess (case 1); then smart guess (case 5); then extrapolation of
     // two goods (case 6), exact on a line.
     assert_eq!(tried[0], 0.9);
-    assert!((tried[1] - (0.9f64.acos() + 1f64.to_radians()).cos()).abs() < 1e-12, "smart guess");
-    assert!((apo(c) - target).abs() < p.miss_tolerance_km_per_km_s * 3.5, "c = {c}");
+    assert!(
+        (tried[1] - (0.9f64.acos() + 1f64.to_radians()).cos()).abs() < 1e-12,
+        "smart guess"
+    );
+    assert!(
+        (apo(c) - target).abs() < p.miss_tolerance_km_per_km_s * 3.5,
+        "c = {c}"
+    );
     assert!(tried.len() <= 3, "{tried:?}");
 }
 
@@ -63,11 +77,23 @@ fn validation_corrector_brackets_and_interpolates() {
     // march out (case 7), then bracket and interpolate (cases 2-4).
     let p = params();
     let target = p.target_apoapsis_altitude_km;
-    let apo = |c: f64| if c < -0.2 { f64::NEG_INFINITY } else { 100.0 + 4000.0 * (c + 0.2).powi(2) };
+    let apo = |c: f64| {
+        if c < -0.2 {
+            f64::NEG_INFINITY
+        } else {
+            100.0 + 4000.0 * (c + 0.2).powi(2)
+        }
+    };
     let c_star = -0.2 + (400.0f64 / 4000.0).sqrt();
     let (c, tried, n) = passes(&p, 3.5, -0.9, 4, apo);
-    assert!((tried[1] - (-0.9 + p.capture_march_cos_step)).abs() < 1e-12, "march out: {tried:?}");
-    assert!((apo(c) - target).abs() < p.miss_tolerance_km_per_km_s * 3.5, "c = {c}, c* = {c_star}, {tried:?}");
+    assert!(
+        (tried[1] - (-0.9 + p.capture_march_cos_step)).abs() < 1e-12,
+        "march out: {tried:?}"
+    );
+    assert!(
+        (apo(c) - target).abs() < p.miss_tolerance_km_per_km_s * 3.5,
+        "c = {c}, c* = {c_star}, {tried:?}"
+    );
     assert!(n <= 3, "{n} passes: {tried:?}");
 }
 
@@ -75,9 +101,16 @@ fn validation_corrector_brackets_and_interpolates() {
 fn validation_corrector_saturates_to_full_lift() {
     let p = params();
     // Always too low: full lift up (c at the 15 deg limit) within two passes.
-    for (apo, want) in [(100.0, p.bank_min_rad.cos()), (5000.0, p.bank_max_rad.cos()), (f64::NEG_INFINITY, p.bank_min_rad.cos())] {
+    for (apo, want) in [
+        (100.0, p.bank_min_rad.cos()),
+        (5000.0, p.bank_max_rad.cos()),
+        (f64::NEG_INFINITY, p.bank_min_rad.cos()),
+    ] {
         let (c, tried, n) = passes(&p, 3.5, 0.0, 2, |_| apo);
-        assert!((c - want).abs() < 1e-12 && n <= 2, "apoapsis {apo}: c = {c} after {n} passes, {tried:?}");
+        assert!(
+            (c - want).abs() < 1e-12 && n <= 2,
+            "apoapsis {apo}: c = {c} after {n} passes, {tried:?}"
+        );
     }
 }
 
@@ -89,8 +122,17 @@ fn validation_predictor_matches_the_truth_integration() {
     let cfg = config(&s);
     let truth = run(&s, false).summary.apoapsis_altitude_km.unwrap();
     let case = aerocap::simulate::case_from_scenario(&s, &cfg, false);
-    let dy = Dynamics { planet: cfg.planet, atmosphere: &cfg.atmosphere, atmosphere_enabled: true, heating: cfg.heating };
-    let y = State { r: V3::splat(case.r0_km), v: V3::splat(case.v0_km_s), heat_load_j_cm2: f64x4::ZERO };
+    let dy = Dynamics {
+        planet: cfg.planet,
+        atmosphere: &cfg.atmosphere,
+        atmosphere_enabled: true,
+        heating: cfg.heating,
+    };
+    let y = State {
+        r: V3::splat(case.r0_km),
+        v: V3::splat(case.v0_km_s),
+        heat_load_j_cm2: f64x4::ZERO,
+    };
     let b = s.guidance.constant_bank_deg.to_radians();
     let p = LaneParams {
         inv_beta_m2_kg: f64x4::splat(1.0 / s.vehicle.ballistic_coefficient_kg_m2),
@@ -106,8 +148,14 @@ fn validation_predictor_matches_the_truth_integration() {
     let coarse = predictor::predict(&dy, &y, &p, mask, step, 1500.0);
     let (a05, a) = (fine.apoapsis_altitude_km[0], coarse.apoapsis_altitude_km[0]);
     println!("truth {truth:.3} km; predictor 0.5 s {a05:.3} km ({} steps), {step} s {a:.3} km ({} steps)", fine.steps[0], coarse.steps[0]);
-    assert!((a05 - truth).abs() < 0.5, "0.5 s prediction {a05} vs truth {truth}");
-    assert!((a - truth).abs() < 1.0, "{step} s prediction {a} vs truth {truth}");
+    assert!(
+        (a05 - truth).abs() < 0.5,
+        "0.5 s prediction {a05} vs truth {truth}"
+    );
+    assert!(
+        (a - truth).abs() < 1.0,
+        "{step} s prediction {a} vs truth {truth}"
+    );
     // Masked lanes are not stepped.
     assert_eq!(coarse.steps[1], 0);
 }

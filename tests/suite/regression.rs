@@ -12,7 +12,11 @@ fn pin(name: &str, got: f64, pinned: f64) {
 fn regression_default_scenario_open_loop() {
     let s = run(&scenario(&["guidance.mode=constant-bank"]), false).summary;
     assert_eq!(s.outcome, aerocap::engine::Outcome::TargetMatch);
-    pin("apoapsis_altitude_km", s.apoapsis_altitude_km.unwrap(), PIN_APO);
+    pin(
+        "apoapsis_altitude_km",
+        s.apoapsis_altitude_km.unwrap(),
+        PIN_APO,
+    );
     pin("exit_time_s", s.exit_time_s.unwrap(), PIN_EXIT);
     pin("peak_g_load", s.peak_g_load, PIN_G);
     pin("heat_load_kj_cm2", s.heat_load_kj_cm2, PIN_Q);
@@ -30,10 +34,17 @@ fn regression_default_scenario_predguid() {
     // The embedded default (PredGuid), pinned: any change to guidance logic or constants shows.
     let s = run(&scenario(&[]), false).summary;
     assert_eq!(s.outcome, aerocap::engine::Outcome::TargetMatch);
-    pin("apoapsis_altitude_km", s.apoapsis_altitude_km.unwrap(), 494.88913167805003);
+    pin(
+        "apoapsis_altitude_km",
+        s.apoapsis_altitude_km.unwrap(),
+        494.88913167805003,
+    );
     pin("exit_time_s", s.exit_time_s.unwrap(), 645.3220981147822);
     pin("peak_g_load", s.peak_g_load, 4.72604425528889);
     pin("heat_load_kj_cm2", s.heat_load_kj_cm2, 15.190376275633664);
     assert_eq!(s.phase_change_time_s, Some(282.0));
-    assert_eq!((s.bank_reversals, s.guidance_predictions, s.predictor_steps), (3, 90, 6556));
+    assert_eq!(
+        (s.bank_reversals, s.guidance_predictions, s.predictor_steps),
+        (3, 90, 6556)
+    );
 }

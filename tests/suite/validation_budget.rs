@@ -4,25 +4,58 @@ use crate::common::*;
 use aerocap::budget::budget;
 
 fn close(name: &str, got: f64, thesis: f64, tol: f64) {
-    assert!((got - thesis).abs() <= tol, "{name}: aerocap {got} vs thesis {thesis} (tol {tol})");
+    assert!(
+        (got - thesis).abs() <= tol,
+        "{name}: aerocap {got} vs thesis {thesis} (tol {tol})"
+    );
 }
 
 #[test]
 fn validation_budget_thesis_numbers() {
     let b = budget(&scenario(&[]));
     let kms = 1e-4 + 1e-9; // the thesis prints 4 decimals: half a unit of rounding, plus its own
-    close("Earth circular speed", b.earth_circular_speed_km_s, 7.7843, kms);
-    close("Earth pericentre speed", b.earth_pericenter_speed_km_s, 11.3970, kms);
+    close(
+        "Earth circular speed",
+        b.earth_circular_speed_km_s,
+        7.7843,
+        kms,
+    );
+    close(
+        "Earth pericentre speed",
+        b.earth_pericenter_speed_km_s,
+        11.3970,
+        kms,
+    );
     close("Earth departure dV", b.dv_earth_departure_km_s, 3.6127, kms);
-    close("Mars circular speed", b.mars_circular_speed_km_s, 3.3155, kms);
-    close("Mars pericentre speed", b.mars_pericenter_speed_km_s, 5.3858, kms);
+    close(
+        "Mars circular speed",
+        b.mars_circular_speed_km_s,
+        3.3155,
+        kms,
+    );
+    close(
+        "Mars pericentre speed",
+        b.mars_pericenter_speed_km_s,
+        5.3858,
+        kms,
+    );
     close("Mars insertion dV", b.dv_mars_insertion_km_s, 2.0703, kms);
     // The thesis truncates to 4 decimals (3.61275 -> 3.6127, 2.07036 -> 2.0703) and adds the
     // truncated legs: its total can sit up to two truncations (2e-4) below the exact sum.
-    close("propulsive total", b.dv_propulsive_total_km_s, 5.6830, 2.0 * kms);
+    close(
+        "propulsive total",
+        b.dv_propulsive_total_km_s,
+        5.6830,
+        2.0 * kms,
+    );
     close("exit a", b.exit_semi_major_axis_km, 3571.94, 0.01);
     close("exit rp", b.exit_periapsis_radius_km, 3233.20, 0.015);
-    close("exit periapsis altitude", b.exit_periapsis_altitude_km, -162.99, 0.015);
+    close(
+        "exit periapsis altitude",
+        b.exit_periapsis_altitude_km,
+        -162.99,
+        0.015,
+    );
     let thesis = [
         (3.1892, 3.3477, 0.1585, 3.3047, 3.3155, 0.0107, 0.1692),
         (3.1575, 3.3155, 0.1579, 3.3155, 3.3155, 0.0, 0.1579),
@@ -42,15 +75,55 @@ fn validation_budget_thesis_numbers() {
     }
     close("atmospheric dV low", b.dv_atmospheric_km_s[0], 1.8010, kms);
     close("atmospheric dV high", b.dv_atmospheric_km_s[1], 1.8123, kms);
-    close("reduction low %", b.insertion_dv_reduction_percent[0], 86.99, 0.01);
-    close("reduction high %", b.insertion_dv_reduction_percent[1], 87.54, 0.01);
+    close(
+        "reduction low %",
+        b.insertion_dv_reduction_percent[0],
+        86.99,
+        0.01,
+    );
+    close(
+        "reduction high %",
+        b.insertion_dv_reduction_percent[1],
+        87.54,
+        0.01,
+    );
     // Rocket equation computed correctly (READING.md): 1.9303, not the thesis's 1.9229.
-    close("propulsive mass ratio", b.mass_ratio_propulsive, (2070.3f64 / (321.0 * 9.80665)).exp(), 2e-4);
-    close("propulsive mass ratio", b.mass_ratio_propulsive, 1.9303, 1e-4);
-    close("aerocapture mass ratio (worst)", b.mass_ratio_aerocapture[0], 1.0893, 1e-4);
-    close("aerocapture mass ratio (best)", b.mass_ratio_aerocapture[1], 1.0854, 1e-4);
-    close("final mass gain low", b.final_mass_gain_percent[0], 77.20, 0.01);
-    close("final mass gain high", b.final_mass_gain_percent[1], 77.84, 0.01);
+    close(
+        "propulsive mass ratio",
+        b.mass_ratio_propulsive,
+        (2070.3f64 / (321.0 * 9.80665)).exp(),
+        2e-4,
+    );
+    close(
+        "propulsive mass ratio",
+        b.mass_ratio_propulsive,
+        1.9303,
+        1e-4,
+    );
+    close(
+        "aerocapture mass ratio (worst)",
+        b.mass_ratio_aerocapture[0],
+        1.0893,
+        1e-4,
+    );
+    close(
+        "aerocapture mass ratio (best)",
+        b.mass_ratio_aerocapture[1],
+        1.0854,
+        1e-4,
+    );
+    close(
+        "final mass gain low",
+        b.final_mass_gain_percent[0],
+        77.20,
+        0.01,
+    );
+    close(
+        "final mass gain high",
+        b.final_mass_gain_percent[1],
+        77.84,
+        0.01,
+    );
     close("hours", b.time_to_final_orbit_h, 1.6314, 1e-4);
     assert!(b.discrepancies.iter().any(|d| d.thesis == 1.9229));
 }
@@ -59,7 +132,14 @@ fn validation_budget_thesis_numbers() {
 fn validation_post_capture_dv_matches_vis_viva() {
     // The engine's budget on a captured orbit equals the budget module's algebra:
     // case B of thesis 4.6 (exit orbit of apoapsis 500 km, rp 3233.2 km) costs 0.1579 km/s.
-    let d = aerocap::orbit::post_capture_dv(MU, 3233.20, R_MARS + 500.0, R_MARS + 500.0, R_MARS + 500.0, 1.73f64.to_radians());
+    let d = aerocap::orbit::post_capture_dv(
+        MU,
+        3233.20,
+        R_MARS + 500.0,
+        R_MARS + 500.0,
+        R_MARS + 500.0,
+        1.73f64.to_radians(),
+    );
     assert!((d.periapsis_raise_km_s - 0.1579).abs() < 1e-4);
     assert!(d.apoapsis_correction_km_s < 1e-12);
     assert!((d.plane_change_km_s - 0.1001).abs() < 1e-4);

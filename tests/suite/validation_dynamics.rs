@@ -40,8 +40,13 @@ impl Vinh<'_> {
             v * cg * cp / (r * cl),
             v * cg * sp / r,
             f_v + w * w * r * cl * (sg * cl - cg * sl * sp),
-            (f_u + v * v / r * cg + 2.0 * w * v * cl * cp + w * w * r * cl * (cg * cl + sg * sl * sp)) / v,
-            (f_l - v * v / r * cg * cg * cp * sl / cl + 2.0 * w * v * (sg * cl * sp - cg * sl) - w * w * r * sl * cl * cp) / (v * cg),
+            (f_u + v * v / r * cg
+                + 2.0 * w * v * cl * cp
+                + w * w * r * cl * (cg * cl + sg * sl * sp))
+                / v,
+            (f_l - v * v / r * cg * cg * cp * sl / cl + 2.0 * w * v * (sg * cl * sp - cg * sl)
+                - w * w * r * sl * cl * cp)
+                / (v * cg),
         ]
     }
 
@@ -73,7 +78,10 @@ fn cross_check(engine_step_s: f64) -> (f64, f64, [f64; 3]) {
     let cfg = config(&s);
     let out = run(&s, false).summary;
     assert_eq!(out.final_time_s, 600.0);
-    let (r_e, v_e) = (DVec3::from(out.final_position_km), DVec3::from(out.final_velocity_km_s));
+    let (r_e, v_e) = (
+        DVec3::from(out.final_position_km),
+        DVec3::from(out.final_velocity_km_s),
+    );
     let end = spherical(&cfg.planet, 600.0, r_e, v_e);
 
     let e = entry_state(&cfg.planet, &s.entry);
@@ -116,7 +124,10 @@ fn validation_cross_formulation_vinh_600s_pass() {
     let (r_rel, v_rel, ang) = cross_check(0.5);
     assert!(r_rel < 1e-6, "radius differs by {r_rel:e}");
     assert!(v_rel < 1e-6, "speed differs by {v_rel:e}");
-    assert!(ang.iter().all(|a| a.abs() < 1e-4), "lat/lon/heading differ by {ang:?} deg");
+    assert!(
+        ang.iter().all(|a| a.abs() < 1e-4),
+        "lat/lon/heading differ by {ang:?} deg"
+    );
 }
 
 #[test]
@@ -155,13 +166,24 @@ fn validation_jacobi_integral_rotating_j2_vacuum() {
         let r = DVec3::new(x.x_km, x.y_km, x.z_km);
         let v = DVec3::new(x.vx_km_s, x.vy_km_s, x.vz_km_s);
         let vr = v - DVec3::new(0.0, 0.0, OMEGA).cross(r);
-        0.5 * vr.length_squared() - 0.5 * OMEGA * OMEGA * (r.x * r.x + r.y * r.y) + gravity::potential(&cfg.planet, r.to_array())
+        0.5 * vr.length_squared() - 0.5 * OMEGA * OMEGA * (r.x * r.x + r.y * r.y)
+            + gravity::potential(&cfg.planet, r.to_array())
     };
     let c0 = jacobi(&tr.rows[0]);
-    let worst = tr.rows.iter().map(|x| ((jacobi(x) - c0) / c0).abs()).fold(0.0, f64::max);
+    let worst = tr
+        .rows
+        .iter()
+        .map(|x| ((jacobi(x) - c0) / c0).abs())
+        .fold(0.0, f64::max);
     // J2 must actually act: the node regresses, so the angular momentum direction moves.
-    let h = |x: &aerocap::engine::TrajectoryRow| DVec3::new(x.x_km, x.y_km, x.z_km).cross(DVec3::new(x.vx_km_s, x.vy_km_s, x.vz_km_s)).normalize();
-    let turn = h(&tr.rows[0]).angle_between(h(tr.rows.last().unwrap())).to_degrees();
+    let h = |x: &aerocap::engine::TrajectoryRow| {
+        DVec3::new(x.x_km, x.y_km, x.z_km)
+            .cross(DVec3::new(x.vx_km_s, x.vy_km_s, x.vz_km_s))
+            .normalize()
+    };
+    let turn = h(&tr.rows[0])
+        .angle_between(h(tr.rows.last().unwrap()))
+        .to_degrees();
     println!("Jacobi integral over one sol: max relative drift {worst:.2e}; orbit normal moved {turn:.3} deg by J2");
     assert!(turn > 0.01);
     assert!(worst < 1e-9, "Jacobi drift {worst}");

@@ -13,7 +13,14 @@ fn validation_thesis_eq_3_2_examples() {
     let v1 = thesis_relative_speed_km_s(&cfg.planet, rp, 0.0, vp, 0.0, 0.0);
     assert!((v1 - 2.5939).abs() < 5e-5, "{v1}");
     // Example 2: the thesis prints 2.7349; its own eq. 3.2 gives 2.7480 (READING.md).
-    let v2 = thesis_relative_speed_km_s(&cfg.planet, rp, 45f64.to_radians(), vp, 0.0, 15f64.to_radians());
+    let v2 = thesis_relative_speed_km_s(
+        &cfg.planet,
+        rp,
+        45f64.to_radians(),
+        vp,
+        0.0,
+        15f64.to_radians(),
+    );
     assert!((v2 - 2.7480).abs() < 5e-5, "{v2}");
 }
 
@@ -25,7 +32,11 @@ fn validation_entry_frames_at_the_baseline() {
     let cfg = config(&inertial);
     let e = entry_state(&cfg.planet, &inertial.entry);
     let sph = spherical(&cfg.planet, 0.0, e.r_km, e.v_km_s);
-    assert!((sph.flight_path_angle_deg + 15.64).abs() < 0.005, "{}", sph.flight_path_angle_deg);
+    assert!(
+        (sph.flight_path_angle_deg + 15.64).abs() < 0.005,
+        "{}",
+        sph.flight_path_angle_deg
+    );
     assert!((e.v_km_s.length() - 6.0).abs() < 1e-12);
 
     let thesis = scenario(&[]);
@@ -40,11 +51,19 @@ fn validation_entry_frames_at_the_baseline() {
     assert!((sph.speed_relative_km_s - expect).abs() < 1e-12);
 
     // Relative frame: speed and angles of the relative velocity exactly.
-    let rel_s = scenario(&["entry.frame=relative", "entry.relative_speed_km_s=5.8", "entry.heading_deg=33", "entry.latitude_deg=-20", "entry.longitude_deg=40"]);
+    let rel_s = scenario(&[
+        "entry.frame=relative",
+        "entry.relative_speed_km_s=5.8",
+        "entry.heading_deg=33",
+        "entry.latitude_deg=-20",
+        "entry.longitude_deg=40",
+    ]);
     let e = entry_state(&cfg.planet, &rel_s.entry);
     let sph = spherical(&cfg.planet, 0.0, e.r_km, e.v_km_s);
     assert!((sph.speed_relative_km_s - 5.8).abs() < 1e-12);
-    assert!((sph.heading_deg - 33.0).abs() < 1e-9 && (sph.flight_path_angle_deg + 15.0).abs() < 1e-9);
+    assert!(
+        (sph.heading_deg - 33.0).abs() < 1e-9 && (sph.flight_path_angle_deg + 15.0).abs() < 1e-9
+    );
     assert!((sph.latitude_deg + 20.0).abs() < 1e-9 && (sph.longitude_deg - 40.0).abs() < 1e-9);
     assert!((sph.altitude_km - 131.1).abs() < 1e-9);
 }
@@ -57,21 +76,34 @@ fn validation_table_atmosphere_through_the_engine() {
     use aerocap::kernels::DensityModel;
     let s = scenario(&[]);
     let cfg = config(&s);
-    let mut csv = String::from("# sampled from data/atmosphere/cospar_thesis.toml\naltitude_km,density_kg_m3\n");
+    let mut csv = String::from(
+        "# sampled from data/atmosphere/cospar_thesis.toml\naltitude_km,density_kg_m3\n",
+    );
     for i in 0..=(131.1f64 / 0.25) as usize + 1 {
         let h = (i as f64 * 0.25).min(131.1);
-        csv.push_str(&format!("{h},{:e}\n", cfg.atmosphere.density_scalar_kg_m3(h)));
+        csv.push_str(&format!(
+            "{h},{:e}\n",
+            cfg.atmosphere.density_scalar_kg_m3(h)
+        ));
     }
     let dir = std::env::temp_dir().join(format!("aerocap-table-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("cospar.csv");
     std::fs::write(&path, csv).unwrap();
-    let table = scenario(&["atmosphere.model=table", &format!("atmosphere.table_file=\"{}\"", path.display())]);
+    let table = scenario(&[
+        "atmosphere.model=table",
+        &format!("atmosphere.table_file=\"{}\"", path.display()),
+    ]);
     let a = run(&s, false).summary.apoapsis_altitude_km.unwrap();
     let b = run(&table, false).summary.apoapsis_altitude_km.unwrap();
     assert!((a - b).abs() < 0.5, "analytic {a} km vs table {b} km");
     std::fs::write(&path, "altitude_km,density_kg_m3\n0,0.0156\n10,x\n").unwrap();
-    let e = aerocap::engine::RunConfig::from_scenario(&table).unwrap_err().to_string();
-    assert!(e.contains("atmosphere.table_file") && e.contains("data row 2"), "{e}");
+    let e = aerocap::engine::RunConfig::from_scenario(&table)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("atmosphere.table_file") && e.contains("data row 2"),
+        "{e}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

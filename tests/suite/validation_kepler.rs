@@ -39,7 +39,9 @@ fn kepler_case(lat: f64, lon: f64, heading: f64) -> Drift {
 
     // Apoapsis: refine the sampled maximum with a parabola through its neighbours.
     let r: Vec<f64> = tr.rows.iter().map(|x| x.radius_km).collect();
-    let i = (1..r.len() - 1).max_by(|&a, &b| r[a].total_cmp(&r[b])).unwrap();
+    let i = (1..r.len() - 1)
+        .max_by(|&a, &b| r[a].total_cmp(&r[b]))
+        .unwrap();
     let (y0, y1, y2) = (r[i - 1], r[i], r[i + 1]);
     let r_max = y1 - 0.125 * (y2 - y0).powi(2) / (y2 - 2.0 * y1 + y0);
     assert!(rel(r_max, ra) < 1e-6, "apoapsis {r_max} vs {ra}");
@@ -49,20 +51,43 @@ fn kepler_case(lat: f64, lon: f64, heading: f64) -> Drift {
     let rdot: Vec<f64> = tr
         .rows
         .iter()
-        .map(|x| DVec3::new(x.x_km, x.y_km, x.z_km).dot(DVec3::new(x.vx_km_s, x.vy_km_s, x.vz_km_s)))
+        .map(|x| {
+            DVec3::new(x.x_km, x.y_km, x.z_km).dot(DVec3::new(x.vx_km_s, x.vy_km_s, x.vz_km_s))
+        })
         .collect();
-    let k = (1..rdot.len()).find(|&k| rdot[k - 1] > 0.0 && rdot[k] <= 0.0).unwrap();
+    let k = (1..rdot.len())
+        .find(|&k| rdot[k - 1] > 0.0 && rdot[k] <= 0.0)
+        .unwrap();
     let (t0, t1) = (tr.rows[k - 1].time_s, tr.rows[k].time_s);
     let t_apo = t0 + (t1 - t0) * rdot[k - 1] / (rdot[k - 1] - rdot[k]);
-    assert!((2.0 * t_apo - 48072.0).abs() < 1.0, "measured period {}", 2.0 * t_apo);
-    assert!((2.0 * t_apo - period).abs() < 0.01, "measured {} vs eq. 4.4 {period}", 2.0 * t_apo);
+    assert!(
+        (2.0 * t_apo - 48072.0).abs() < 1.0,
+        "measured period {}",
+        2.0 * t_apo
+    );
+    assert!(
+        (2.0 * t_apo - period).abs() < 0.01,
+        "measured {} vs eq. 4.4 {period}",
+        2.0 * t_apo
+    );
 
     // Osculating elements at the end of the run.
     let last = tr.rows.last().unwrap();
-    let (r_end, v_end) = (DVec3::new(last.x_km, last.y_km, last.z_km), DVec3::new(last.vx_km_s, last.vy_km_s, last.vz_km_s));
+    let (r_end, v_end) = (
+        DVec3::new(last.x_km, last.y_km, last.z_km),
+        DVec3::new(last.vx_km_s, last.vy_km_s, last.vz_km_s),
+    );
     let el = Elements::from_rv(MU, r_end, v_end);
-    assert!(rel(el.periapsis_radius_km, rp) < 1e-6, "rp {}", el.periapsis_radius_km);
-    assert!(rel(el.apoapsis_radius_km.unwrap(), ra) < 1e-6, "ra {:?}", el.apoapsis_radius_km);
+    assert!(
+        rel(el.periapsis_radius_km, rp) < 1e-6,
+        "rp {}",
+        el.periapsis_radius_km
+    );
+    assert!(
+        rel(el.apoapsis_radius_km.unwrap(), ra) < 1e-6,
+        "ra {:?}",
+        el.apoapsis_radius_km
+    );
     // Plane: inclination from the entry latitude and heading (spherical trigonometry).
     let inc_expect = (lat.to_radians().cos() * heading.to_radians().cos()).acos();
     assert!((el.inclination_rad - inc_expect).abs() < 1e-9);

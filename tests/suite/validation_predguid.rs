@@ -36,17 +36,26 @@ fn validation_predguid_model_assessment() {
     // The cruise: altitude held at 34 km before the switch (energy management works).
     let at = |t: f64| tr.rows.iter().find(|r| r.time_s >= t).unwrap();
     let cruise = at(pc - 30.0);
-    assert!((cruise.altitude_km - 34.0).abs() < 1.0, "altitude {} km 30 s before the switch", cruise.altitude_km);
+    assert!(
+        (cruise.altitude_km - 34.0).abs() < 1.0,
+        "altitude {} km 30 s before the switch",
+        cruise.altitude_km
+    );
     assert_eq!(cruise.phase, "energy_management");
     assert_eq!(at(pc + 1.0).phase, "targeting");
     assert_eq!(tr.rows.last().unwrap().phase, "exit");
     // Initial bank 90 deg until guidance starts; then the commanded bank stays within 15-165 deg.
     assert_eq!(tr.rows[0].commanded_bank_deg, 90.0);
     let guided: Vec<_> = tr.rows.iter().filter(|r| r.phase != "entry").collect();
-    assert!(guided.iter().all(|r| (15.0 - 1e-9..=165.0 + 1e-9).contains(&r.commanded_bank_deg.abs())));
+    assert!(guided
+        .iter()
+        .all(|r| (15.0 - 1e-9..=165.0 + 1e-9).contains(&r.commanded_bank_deg.abs())));
     // The predictor's apoapsis for the accepted bank agrees with the truth's final apoapsis.
     let pred = tr.rows.last().unwrap().predicted_apoapsis_km;
-    assert!((pred - s.apoapsis_altitude_km.unwrap()).abs() < 20.0, "last prediction {pred} km");
+    assert!(
+        (pred - s.apoapsis_altitude_km.unwrap()).abs() < 20.0,
+        "last prediction {pred} km"
+    );
 }
 
 #[test]
@@ -73,13 +82,29 @@ fn validation_predguid_lateral_margins() {
 fn validation_predguid_lift_to_drag_and_beta_variants() {
     // Thesis 4.3: L/D 1 and 2 at beta 1025; beta 683.33 and 1366.67 at L/D 1.5; 6 km/s, -15 deg.
     for sets in [
-        ["vehicle.lift_to_drag=1.0", "vehicle.ballistic_coefficient_kg_m2=1025"],
-        ["vehicle.lift_to_drag=2.0", "vehicle.ballistic_coefficient_kg_m2=1025"],
-        ["vehicle.lift_to_drag=1.5", "vehicle.ballistic_coefficient_kg_m2=683.33"],
-        ["vehicle.lift_to_drag=1.5", "vehicle.ballistic_coefficient_kg_m2=1366.67"],
+        [
+            "vehicle.lift_to_drag=1.0",
+            "vehicle.ballistic_coefficient_kg_m2=1025",
+        ],
+        [
+            "vehicle.lift_to_drag=2.0",
+            "vehicle.ballistic_coefficient_kg_m2=1025",
+        ],
+        [
+            "vehicle.lift_to_drag=1.5",
+            "vehicle.ballistic_coefficient_kg_m2=683.33",
+        ],
+        [
+            "vehicle.lift_to_drag=1.5",
+            "vehicle.ballistic_coefficient_kg_m2=1366.67",
+        ],
     ] {
         let (s, _) = closed(&sets);
-        println!("{sets:?}: {} at {:.1} km", s.outcome.as_str(), s.apoapsis_altitude_km.unwrap_or(f64::NAN));
+        println!(
+            "{sets:?}: {} at {:.1} km",
+            s.outcome.as_str(),
+            s.apoapsis_altitude_km.unwrap_or(f64::NAN)
+        );
         assert_eq!(s.outcome, Outcome::TargetMatch, "{sets:?}");
     }
 }
@@ -91,13 +116,30 @@ fn validation_predguid_density_robustness() {
     for k in [0.7, 1.3] {
         let (s, tr) = closed(&[&format!("atmosphere.density_scale={k}")]);
         // The estimate at peak load (the filter has had ~50 passes of strong signal).
-        let peak = tr.rows.iter().max_by(|a, b| a.g_load.total_cmp(&b.g_load)).unwrap();
+        let peak = tr
+            .rows
+            .iter()
+            .max_by(|a, b| a.g_load.total_cmp(&b.g_load))
+            .unwrap();
         let last = tr.rows.last().unwrap().density_bias_estimate;
-        println!("density x{k}: {} at {:.1} km; bias estimate {:.4} at peak load, {:.4} at exit", s.outcome.as_str(), s.apoapsis_altitude_km.unwrap_or(f64::NAN), peak.density_bias_estimate, last);
+        println!(
+            "density x{k}: {} at {:.1} km; bias estimate {:.4} at peak load, {:.4} at exit",
+            s.outcome.as_str(),
+            s.apoapsis_altitude_km.unwrap_or(f64::NAN),
+            peak.density_bias_estimate,
+            last
+        );
         assert_eq!(s.outcome, Outcome::TargetMatch);
-        assert!((peak.density_bias_estimate - k).abs() < 0.02 * k, "estimate {} vs {k}", peak.density_bias_estimate);
+        assert!(
+            (peak.density_bias_estimate - k).abs() < 0.02 * k,
+            "estimate {} vs {k}",
+            peak.density_bias_estimate
+        );
         assert!((last - k).abs() < 0.02 * k);
-        assert!((tr.rows[0].density_bias_estimate - 1.0).abs() < 1e-15, "starts nominal");
+        assert!(
+            (tr.rows[0].density_bias_estimate - 1.0).abs() < 1e-15,
+            "starts nominal"
+        );
     }
 }
 
@@ -105,9 +147,21 @@ fn validation_predguid_density_robustness() {
 fn validation_predguid_bank_rate_limit() {
     // With a 5 deg/s limit, no command moves more than 5 deg per 1 s pass.
     let (s, tr) = closed(&["guidance.max_bank_rate_deg_s=5"]);
-    let cmds: Vec<f64> = tr.rows.iter().step_by(2).map(|r| r.commanded_bank_deg).collect();
-    let worst = cmds.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0, f64::max);
-    println!("rate-limited: {} at {:?} km, largest 1 s change {worst:.3} deg", s.outcome.as_str(), s.apoapsis_altitude_km);
+    let cmds: Vec<f64> = tr
+        .rows
+        .iter()
+        .step_by(2)
+        .map(|r| r.commanded_bank_deg)
+        .collect();
+    let worst = cmds
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "rate-limited: {} at {:?} km, largest 1 s change {worst:.3} deg",
+        s.outcome.as_str(),
+        s.apoapsis_altitude_km
+    );
     assert!(worst <= 5.0 + 1e-9, "{worst}");
 }
 
@@ -126,26 +180,50 @@ fn validation_predguid_lane_invariance_256_cases() {
             case_from_scenario(&s, &cfg, false)
         })
         .collect();
-    let with = |threads, lanes| RunConfig { threads, lanes_per_group: lanes, ..cfg.clone() };
-    let reference: Vec<Vec<u64>> = run_batch(&with(2, 4), &cases).iter().map(|o| bits(&o.summary)).collect();
+    let with = |threads, lanes| RunConfig {
+        threads,
+        lanes_per_group: lanes,
+        ..cfg.clone()
+    };
+    let reference: Vec<Vec<u64>> = run_batch(&with(2, 4), &cases)
+        .iter()
+        .map(|o| bits(&o.summary))
+        .collect();
     let outs = run_batch(&with(1, 4), &cases);
     let mut counts = std::collections::BTreeMap::new();
     for o in &outs {
         *counts.entry(o.summary.outcome.as_str()).or_insert(0) += 1;
     }
     println!("256-case grid outcomes: {counts:?}");
-    assert!(counts.len() >= 3 && counts.get("target_match").is_some_and(|&n| n > 20), "{counts:?}");
-    assert!(outs.iter().map(|o| bits(&o.summary)).collect::<Vec<_>>() == reference, "1 thread differs");
-    let single: Vec<Vec<u64>> = run_batch(&with(2, 1), &cases).iter().map(|o| bits(&o.summary)).collect();
+    assert!(
+        counts.len() >= 3 && counts.get("target_match").is_some_and(|&n| n > 20),
+        "{counts:?}"
+    );
+    assert!(
+        outs.iter().map(|o| bits(&o.summary)).collect::<Vec<_>>() == reference,
+        "1 thread differs"
+    );
+    let single: Vec<Vec<u64>> = run_batch(&with(2, 1), &cases)
+        .iter()
+        .map(|o| bits(&o.summary))
+        .collect();
     assert!(single == reference, "1 lane per group differs");
     let perm: Vec<usize> = (0..256).map(|i| (i * 101 + 7) % 256).collect();
     let shuffled: Vec<CaseSpec> = perm.iter().map(|&i| cases[i].clone()).collect();
     let out = run_batch(&with(2, 4), &shuffled);
     for (k, &i) in perm.iter().enumerate() {
-        assert_eq!(bits(&out[k].summary), reference[i], "case {i} differs when shuffled");
+        assert_eq!(
+            bits(&out[k].summary),
+            reference[i],
+            "case {i} differs when shuffled"
+        );
     }
     for (i, c) in cases.iter().enumerate().step_by(5) {
         let alone = run_batch(&with(1, 4), std::slice::from_ref(c));
-        assert_eq!(bits(&alone[0].summary), reference[i], "case {i} differs alone");
+        assert_eq!(
+            bits(&alone[0].summary),
+            reference[i],
+            "case {i} differs alone"
+        );
     }
 }

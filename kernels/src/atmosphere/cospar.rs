@@ -32,20 +32,40 @@ pub struct Cospar {
 impl Cospar {
     /// Bands must be sorted by `min_altitude_km`; the first covers everything below the
     /// second (including negative altitudes, which only occur inside a crash step).
-    pub fn try_new(bands: Vec<ExponentialBand>, interface_altitude_km: f64) -> Result<Self, AtmosphereError> {
+    pub fn try_new(
+        bands: Vec<ExponentialBand>,
+        interface_altitude_km: f64,
+    ) -> Result<Self, AtmosphereError> {
         if bands.is_empty() {
             return Err(AtmosphereError::NoBands);
         }
         for (i, b) in bands.iter().enumerate() {
-            let bad = |field, value, allowed| AtmosphereError::BadBand { band: i + 1, field, value, allowed };
+            let bad = |field, value, allowed| AtmosphereError::BadBand {
+                band: i + 1,
+                field,
+                value,
+                allowed,
+            };
             if i > 0 && !(b.min_altitude_km > bands[i - 1].min_altitude_km) {
-                return Err(bad("min_altitude_km", b.min_altitude_km, "above the previous band's"));
+                return Err(bad(
+                    "min_altitude_km",
+                    b.min_altitude_km,
+                    "above the previous band's",
+                ));
             }
             if !(b.reference_density_kg_m3.is_finite() && b.reference_density_kg_m3 > 0.0) {
-                return Err(bad("reference_density_kg_m3", b.reference_density_kg_m3, "finite and > 0"));
+                return Err(bad(
+                    "reference_density_kg_m3",
+                    b.reference_density_kg_m3,
+                    "finite and > 0",
+                ));
             }
             if !b.reference_altitude_km.is_finite() {
-                return Err(bad("reference_altitude_km", b.reference_altitude_km, "finite"));
+                return Err(bad(
+                    "reference_altitude_km",
+                    b.reference_altitude_km,
+                    "finite",
+                ));
             }
             if let Some(c) = b.scale_height_coeffs.iter().find(|c| !c.is_finite()) {
                 return Err(bad("scale_height_coeffs", *c, "finite"));
@@ -54,7 +74,10 @@ impl Cospar {
         if !(interface_altitude_km.is_finite() && interface_altitude_km > 0.0) {
             return Err(AtmosphereError::BadInterface(interface_altitude_km));
         }
-        Ok(Self { bands, interface_altitude_km })
+        Ok(Self {
+            bands,
+            interface_altitude_km,
+        })
     }
 
     pub fn bands(&self) -> &[ExponentialBand] {

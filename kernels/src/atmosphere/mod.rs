@@ -16,7 +16,12 @@ pub enum AtmosphereError {
     #[error("atmosphere: at least one band is required")]
     NoBands,
     #[error("atmosphere band {band}: {field} = {value} must be {allowed}")]
-    BadBand { band: usize, field: &'static str, value: f64, allowed: &'static str },
+    BadBand {
+        band: usize,
+        field: &'static str,
+        value: f64,
+        allowed: &'static str,
+    },
     #[error("atmosphere: interface_altitude_km = {0} must be finite and > 0")]
     BadInterface(f64),
     #[error("atmosphere table has {0} rows, at least 2 are required")]

@@ -6,8 +6,6 @@
 use super::{AtmosphereError as TableError, DensityModel};
 use wide::f64x4;
 
-
-
 #[derive(Clone, Debug, PartialEq)]
 pub struct TabulatedAtmosphere {
     altitude_km: Vec<f64>,
@@ -38,14 +36,26 @@ impl TabulatedAtmosphere {
         for i in 0..n {
             let ok = altitude_km[i].is_finite() && (i == 0 || altitude_km[i] > altitude_km[i - 1]);
             if !ok {
-                return Err(TableError::NotIncreasing { row: i + 1, altitude_km: altitude_km[i] });
+                return Err(TableError::NotIncreasing {
+                    row: i + 1,
+                    altitude_km: altitude_km[i],
+                });
             }
             if !(density_kg_m3[i].is_finite() && density_kg_m3[i] > 0.0) {
-                return Err(TableError::BadDensity { row: i + 1, density_kg_m3: density_kg_m3[i] });
+                return Err(TableError::BadDensity {
+                    row: i + 1,
+                    density_kg_m3: density_kg_m3[i],
+                });
             }
         }
         let ln_density = density_kg_m3.iter().map(|d| d.ln()).collect();
-        Ok(Self { altitude_km, ln_density, temperature_k, speed_of_sound_m_s, interface_altitude_km })
+        Ok(Self {
+            altitude_km,
+            ln_density,
+            temperature_k,
+            speed_of_sound_m_s,
+            interface_altitude_km,
+        })
     }
 
     /// Index of the segment [i, i+1] used for `h` (end segments extrapolate).

@@ -103,12 +103,20 @@ impl Corrector {
             // case 5: smart guess, +-1 deg of bank from the good one.
             let (c, miss) = self.goods[1].unwrap();
             let bank = c.clamp(-1.0, 1.0).acos();
-            let step = if miss > 0.0 { p.smart_guess_step_rad } else { -p.smart_guess_step_rad };
+            let step = if miss > 0.0 {
+                p.smart_guess_step_rad
+            } else {
+                -p.smart_guess_step_rad
+            };
             (bank + step).cos()
         } else if self.n_good >= 2 {
             let (a, b) = (self.goods[0].unwrap(), self.goods[1].unwrap());
             // case 6; a flat response gives no secant: step towards the target instead.
-            let toward = if b.1 > 0.0 { -p.capture_march_cos_step } else { p.capture_march_cos_step };
+            let toward = if b.1 > 0.0 {
+                -p.capture_march_cos_step
+            } else {
+                p.capture_march_cos_step
+            };
             secant(a, b).unwrap_or(b.0 + toward)
         } else {
             self.capture.unwrap_or(self.current) + p.capture_march_cos_step // case 7
@@ -150,7 +158,9 @@ impl Corrector {
         let next = self.guess(p);
         if self.bracketed() {
             let other = self.low.map(|l| l.0).or(self.capture).unwrap();
-            let gap = (self.high.unwrap().0.clamp(-1.0, 1.0).acos() - other.clamp(-1.0, 1.0).acos()).abs();
+            let gap = (self.high.unwrap().0.clamp(-1.0, 1.0).acos()
+                - other.clamp(-1.0, 1.0).acos())
+            .abs();
             if gap < p.bank_tolerance_rad {
                 return Step::Done(next);
             }

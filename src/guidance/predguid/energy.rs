@@ -9,7 +9,14 @@ use super::PredGuidParams;
 use glam::DVec3;
 
 /// Bank magnitude (rad, in [0, pi]) for constant-altitude cruise.
-pub fn cruise_bank_rad(p: &PredGuidParams, r: DVec3, v: DVec3, v_rel: DVec3, drag_km_s2: f64, lift_to_drag: f64) -> f64 {
+pub fn cruise_bank_rad(
+    p: &PredGuidParams,
+    r: DVec3,
+    v: DVec3,
+    v_rel: DVec3,
+    drag_km_s2: f64,
+    lift_to_drag: f64,
+) -> f64 {
     let rn = r.length();
     let up = r / rn;
     let h = rn - p.radius_km;
@@ -19,7 +26,10 @@ pub fn cruise_bank_rad(p: &PredGuidParams, r: DVec3, v: DVec3, v_rel: DVec3, dra
     let sin_g = (v_rel.dot(up) / v_rel.length()).clamp(-1.0, 1.0);
     let cos_g = (1.0 - sin_g * sin_g).sqrt();
     let wn = p.energy_natural_frequency_rad_s;
-    let err = (h - p.cruise_altitude_km).clamp(-p.energy_max_altitude_error_km, p.energy_max_altitude_error_km);
+    let err = (h - p.cruise_altitude_km).clamp(
+        -p.energy_max_altitude_error_km,
+        p.energy_max_altitude_error_km,
+    );
     let hdd_cmd = -2.0 * p.energy_damping_ratio * wn * hdot - wn * wn * err;
     let lift = lift_to_drag * drag_km_s2 * cos_g;
     if lift <= 0.0 {

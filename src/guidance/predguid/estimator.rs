@@ -18,11 +18,18 @@ pub fn split(a_aero_km_s2: DVec3, v_rel: DVec3) -> Sensed {
     let vhat = v_rel.normalize_or_zero();
     let drag = -a_aero_km_s2.dot(vhat);
     let lift = (a_aero_km_s2 + vhat * drag).length();
-    Sensed { drag_km_s2: drag, lift_km_s2: lift }
+    Sensed {
+        drag_km_s2: drag,
+        lift_km_s2: lift,
+    }
 }
 
 /// Density implied by the sensed drag: rho = 2 beta D / V^2 (SI).
-pub fn measured_density_kg_m3(drag_km_s2: f64, nominal_beta_kg_m2: f64, speed_rel_km_s: f64) -> f64 {
+pub fn measured_density_kg_m3(
+    drag_km_s2: f64,
+    nominal_beta_kg_m2: f64,
+    speed_rel_km_s: f64,
+) -> f64 {
     let v = speed_rel_km_s * 1e3;
     2.0 * nominal_beta_kg_m2 * drag_km_s2 * 1e3 / (v * v)
 }

@@ -46,7 +46,9 @@ pub struct Nav {
 pub enum Request {
     Done,
     /// Predict the apoapsis flying this signed bank (rad) from the current state.
-    Predict { bank_rad: f64 },
+    Predict {
+        bank_rad: f64,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -84,7 +86,13 @@ pub struct LaneGuidance {
 
 impl LaneGuidance {
     /// Initialization (figure 3.3) from the entry state and the nominal vehicle.
-    pub fn new(p: &PredGuidParams, r0: DVec3, v0: DVec3, nominal_beta_kg_m2: f64, nominal_lift_to_drag: f64) -> LaneGuidance {
+    pub fn new(
+        p: &PredGuidParams,
+        r0: DVec3,
+        v0: DVec3,
+        nominal_beta_kg_m2: f64,
+        nominal_lift_to_drag: f64,
+    ) -> LaneGuidance {
         LaneGuidance {
             phase: Phase::Entry,
             plane_normal: r0.cross(v0).normalize_or_zero(),
@@ -121,11 +129,23 @@ impl LaneGuidance {
         let g_load = nav.a_aero_km_s2.length() * 1e3 / G0_M_S2;
         let sensed = estimator::split(nav.a_aero_km_s2, nav.v_rel);
         if g_load >= p.estimation_min_g_load && sensed.drag_km_s2 > 0.0 {
-            let rho = estimator::measured_density_kg_m3(sensed.drag_km_s2, self.nominal_beta_kg_m2, nav.v_rel.length());
+            let rho = estimator::measured_density_kg_m3(
+                sensed.drag_km_s2,
+                self.nominal_beta_kg_m2,
+                nav.v_rel.length(),
+            );
             if model_density_kg_m3 > 0.0 {
-                self.density_bias = estimator::filter(self.density_bias, rho / model_density_kg_m3, p.density_filter_gain);
+                self.density_bias = estimator::filter(
+                    self.density_bias,
+                    rho / model_density_kg_m3,
+                    p.density_filter_gain,
+                );
             }
-            self.lift_to_drag = estimator::filter(self.lift_to_drag, sensed.lift_km_s2 / sensed.drag_km_s2, p.lift_to_drag_filter_gain);
+            self.lift_to_drag = estimator::filter(
+                self.lift_to_drag,
+                sensed.lift_km_s2 / sensed.drag_km_s2,
+                p.lift_to_drag_filter_gain,
+            );
         }
         if g_load < p.guidance_min_g_load {
             return Request::Done; // no new command this pass (figure 3.2)
@@ -136,10 +156,19 @@ impl LaneGuidance {
         self.commanding = true;
         match self.phase {
             Phase::EnergyManagement => {
-                self.desired_bank_rad = cruise_bank_rad(p, nav.r, nav.v, nav.v_rel, sensed.drag_km_s2, self.lift_to_drag);
+                self.desired_bank_rad = cruise_bank_rad(
+                    p,
+                    nav.r,
+                    nav.v,
+                    nav.v_rel,
+                    sensed.drag_km_s2,
+                    self.lift_to_drag,
+                );
                 if pass % p.phase_check_every_passes == 0 {
                     self.pending = Pending::PhaseCheck;
-                    return Request::Predict { bank_rad: self.bank_sign * p.phase_check_bank_rad };
+                    return Request::Predict {
+                        bank_rad: self.bank_sign * p.phase_check_bank_rad,
+                    };
                 }
                 Request::Done
             }
@@ -157,7 +186,9 @@ impl LaneGuidance {
 
     fn step_request(&mut self, step: Step) -> Request {
         match step {
-            Step::Predict(c) => Request::Predict { bank_rad: self.bank_sign * c.clamp(-1.0, 1.0).acos() },
+            Step::Predict(c) => Request::Predict {
+                bank_rad: self.bank_sign * c.clamp(-1.0, 1.0).acos(),
+            },
             Step::Done(c) => {
                 self.last_cos = c;
                 self.desired_bank_rad = c.clamp(-1.0, 1.0).acos();
@@ -168,7 +199,13 @@ impl LaneGuidance {
     }
 
     /// Feed the apoapsis altitude (km) predicted for the last request.
-    pub fn on_prediction(&mut self, p: &PredGuidParams, nav: &Nav, apoapsis_km: f64, steps: u64) -> Request {
+    pub fn on_prediction(
+        &mut self,
+        p: &PredGuidParams,
+        nav: &Nav,
+        apoapsis_km: f64,
+        steps: u64,
+    ) -> Request {
         self.predictions += 1;
         self.predictor_steps += steps;
         self.predicted_apoapsis_km = apoapsis_km;
@@ -176,7 +213,10 @@ impl LaneGuidance {
             Pending::PhaseCheck => {
                 let energy = 0.5 * nav.v.length_squared() - p.mu_km3_s2 / nav.r.length();
                 // A capture (-inf) is not "within criteria": the vehicle is still diving.
-                if energy < 0.0 && apoapsis_km.is_finite() && apoapsis_km - p.target_apoapsis_altitude_km <= p.phase_check_tolerance_km {
+                if energy < 0.0
+                    && apoapsis_km.is_finite()
+                    && apoapsis_km - p.target_apoapsis_altitude_km <= p.phase_check_tolerance_km
+                {
                     self.phase = Phase::Targeting;
                     self.phase_change_time_s = Some(nav.t_s);
                     self.last_cos = self.desired_bank_rad.cos();
@@ -218,7 +258,8 @@ impl LaneGuidance {
         let mut cmd = self.bank_sign * magnitude;
         if p.max_bank_rate_rad_s > 0.0 {
             let max_step = p.max_bank_rate_rad_s * p.command_period_s;
-            cmd = self.commanded_bank_rad + (cmd - self.commanded_bank_rad).clamp(-max_step, max_step);
+            cmd = self.commanded_bank_rad
+                + (cmd - self.commanded_bank_rad).clamp(-max_step, max_step);
         }
         self.commanded_bank_rad = cmd;
         Some(cmd)

@@ -80,7 +80,11 @@ impl PredGuidParams {
     /// guidance instants (and predictions) in the same group step.
     pub fn refill_alignment_steps(&self) -> u64 {
         fn gcd(a: u64, b: u64) -> u64 {
-            if b == 0 { a } else { gcd(b, a % b) }
+            if b == 0 {
+                a
+            } else {
+                gcd(b, a % b)
+            }
         }
         let (a, b) = (self.phase_check_every_passes, self.desired_every_passes);
         self.command_every_steps * (a / gcd(a, b) * b)

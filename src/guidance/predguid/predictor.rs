@@ -73,5 +73,9 @@ pub fn predict<A: DensityModel>(
             break; // what is still active counts as captured (apo stays -inf)
         }
     }
-    Prediction { apoapsis_altitude_km: apo.to_array(), steps, group_steps }
+    Prediction {
+        apoapsis_altitude_km: apo.to_array(),
+        steps,
+        group_steps,
+    }
 }
