@@ -6,11 +6,13 @@
 //! trajectory) -> JSON / Parquet ([`output`]). See ARCHITECTURE.md.
 
 pub mod budget;
+pub mod campaign;
 pub mod engine;
 pub mod frames;
 pub mod guidance;
 pub mod orbit;
 pub mod output;
+pub mod plots;
 pub mod scenario;
 pub mod simulate;
 

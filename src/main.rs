@@ -58,6 +58,22 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
+    /// Corridor map: every (inertial speed, flight-path angle) case of the grid in one batch.
+    Corridor {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// Entry speeds, start:stop:step, km/s (thesis 3.4: 5:7:0.25).
+        #[arg(long, default_value = "5:7:0.25")]
+        speeds: String,
+        /// Entry flight-path angles, start:stop:step, deg (thesis 3.4: -30:-5:0.5).
+        #[arg(long, default_value = "-30:-5:0.5")]
+        fpas: String,
+        #[arg(long)]
+        out: PathBuf,
+        /// Bisection tolerance of the theoretical corridor, deg.
+        #[arg(long, default_value_t = 0.001)]
+        theoretical_tol_deg: f64,
+    },
     /// Throughput: fly N open-loop cases spread around the scenario entry, print cases/s.
     Throughput {
         #[command(flatten)]
@@ -123,6 +139,58 @@ fn run(cli: Cli) -> Result<(), String> {
                 print!("{}", render_summary(&o.summary));
             }
             print_stats("simulate", &st);
+        }
+        Cmd::Corridor {
+            sc,
+            speeds,
+            fpas,
+            out,
+            theoretical_tol_deg,
+        } => {
+            let s = load(&sc)?;
+            let speeds = aerocap::campaign::parse_range("--speeds", &speeds)?.values();
+            let fpas = aerocap::campaign::parse_range("--fpas", &fpas)?.values();
+            if !(theoretical_tol_deg > 0.0) {
+                return Err(format!(
+                    "--theoretical-tol-deg = {theoretical_tol_deg}: allowed range (0, inf)"
+                ));
+            }
+            let run = aerocap::campaign::jobs::corridor(&s, &speeds, &fpas, theoretical_tol_deg)?;
+            let title = format!(
+                "L/D {} , beta {} kg/m^2",
+                s.vehicle.lift_to_drag, s.vehicle.ballistic_coefficient_kg_m2
+            );
+            aerocap::campaign::jobs::write_corridor(
+                &out,
+                &run,
+                &s,
+                &command_line(),
+                &title,
+                "corridor_map",
+            )?;
+            let mut counts = std::collections::BTreeMap::new();
+            for x in &run.summaries {
+                *counts.entry(x.outcome.as_str()).or_insert(0usize) += 1;
+            }
+            println!("{} cases: {counts:?}", run.summaries.len());
+            for (b, t) in run.capturable.iter().zip(&run.theoretical) {
+                println!(
+                    "  {:.2} km/s: capturable {} .. {} deg ({} matches); theoretical {} .. {} deg",
+                    b.speed_km_s,
+                    b.fpa_steep_deg.map_or("-".into(), |x| format!("{x:.1}")),
+                    b.fpa_shallow_deg.map_or("-".into(), |x| format!("{x:.1}")),
+                    b.target_matches,
+                    t.fpa_undershoot_deg
+                        .map_or("-".into(), |x| format!("{x:.3}")),
+                    t.fpa_overshoot_deg
+                        .map_or("-".into(), |x| format!("{x:.3}"))
+                );
+            }
+            println!(
+                "wrote {}/cases.parquet, corridor.parquet, corridor_map.svg/.png",
+                out.display()
+            );
+            print_stats("corridor", &run.stats);
         }
         Cmd::Budget { sc, json } => {
             let b = budget::budget(&load(&sc)?);

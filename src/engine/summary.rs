@@ -55,6 +55,17 @@ pub enum LaneStatus {
     Failed,
 }
 
+impl LaneStatus {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LaneStatus::Exited => "exited",
+            LaneStatus::Crashed => "crashed",
+            LaneStatus::TimeLimit => "time_limit",
+            LaneStatus::Failed => "failed",
+        }
+    }
+}
+
 /// One case's result. Optional values are `null` in JSON where they do not exist
 /// (no exit, hyperbolic orbit, crash).
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -1,0 +1,106 @@
+//! `start:stop:step` ranges and speed x flight-path-angle grids.
+
+use crate::engine::{CaseSpec, RunConfig};
+use crate::scenario::{validate, Scenario, ScenarioError};
+use crate::simulate::case_from_scenario;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Range {
+    pub start: f64,
+    pub stop: f64,
+    pub step: f64,
+}
+
+impl Range {
+    /// Inclusive values start, start + step, ... up to stop (within step/1e6).
+    pub fn values(&self) -> Vec<f64> {
+        let n = ((self.stop - self.start) / self.step + 1e-6).floor() as usize + 1;
+        (0..n).map(|i| self.start + i as f64 * self.step).collect()
+    }
+}
+
+/// Parse `start:stop:step` (e.g. `5:7:0.25`, `-30:-5:0.5`); a single number is a one-point range.
+pub fn parse_range(flag: &str, s: &str) -> Result<Range, String> {
+    let parts: Vec<&str> = s.split(':').collect();
+    let num = |x: &str| {
+        x.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("{flag} = {s}: `{x}` is not a number (expected start:stop:step)"))
+    };
+    let r = match parts.as_slice() {
+        [a] => {
+            let v = num(a)?;
+            Range {
+                start: v,
+                stop: v,
+                step: 1.0,
+            }
+        }
+        [a, b, c] => Range {
+            start: num(a)?,
+            stop: num(b)?,
+            step: num(c)?,
+        },
+        _ => return Err(format!("{flag} = {s}: expected start:stop:step")),
+    };
+    if !(r.start.is_finite() && r.stop.is_finite() && r.step.is_finite())
+        || r.step <= 0.0
+        || r.stop < r.start
+    {
+        return Err(format!(
+            "{flag} = {s}: need finite start <= stop and step > 0"
+        ));
+    }
+    let n = r.values().len();
+    if n > 1_000_000 {
+        return Err(format!("{flag} = {s}: {n} values, at most 1000000"));
+    }
+    Ok(r)
+}
+
+/// One case of a grid with the inputs it varies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridPoint {
+    pub speed_km_s: f64,
+    pub flight_path_angle_deg: f64,
+}
+
+/// The speed x FPA grid (speed-major), each point a validated scenario.
+pub fn speed_fpa_grid(
+    s: &Scenario,
+    cfg: &RunConfig,
+    speeds: &[f64],
+    fpas: &[f64],
+) -> Result<(Vec<GridPoint>, Vec<CaseSpec>), ScenarioError> {
+    if speeds.is_empty() || fpas.is_empty() {
+        return Err(ScenarioError::range(
+            "grid",
+            "empty",
+            "at least one speed and one flight-path angle",
+        ));
+    }
+    let mut pts = Vec::with_capacity(speeds.len() * fpas.len());
+    let mut cases = Vec::with_capacity(pts.capacity());
+    for &v in speeds {
+        for &g in fpas {
+            let mut c = s.clone();
+            set_speed(&mut c, v);
+            c.entry.flight_path_angle_deg = g;
+            validate(&c)?;
+            cases.push(case_from_scenario(&c, cfg, false));
+            pts.push(GridPoint {
+                speed_km_s: v,
+                flight_path_angle_deg: g,
+            });
+        }
+    }
+    Ok((pts, cases))
+}
+
+/// Set the entry speed of whichever convention the scenario uses.
+pub fn set_speed(s: &mut Scenario, v: f64) {
+    match s.entry.frame {
+        crate::scenario::EntryFrame::Relative => s.entry.relative_speed_km_s = Some(v),
+        _ => s.entry.inertial_speed_km_s = Some(v),
+    }
+}

@@ -1,0 +1,134 @@
+//! The `corridor` job: one lockstep batch over the grid, its dataset, map and corridors.
+
+use super::corridor::{capturable, theoretical, CapturableBand, TheoreticalCorridor};
+use super::dataset::summary_columns;
+use super::grid::{speed_fpa_grid, GridPoint};
+use crate::engine::{run_batch_with_stats, BatchStats, RunConfig, Summary};
+use crate::output::{standard_metadata, write_parquet_atomic, Column};
+use crate::plots;
+use crate::scenario::Scenario;
+use std::path::Path;
+
+/// Bisection bracket of the theoretical corridor, deg: steep enough that any bank crashes,
+/// shallow enough that any bank skips out (checked per speed; a speed without a sign change
+/// reports no boundary).
+pub const THEORETICAL_STEEP_DEG: f64 = -80.0;
+pub const THEORETICAL_SHALLOW_DEG: f64 = -1.0;
+
+pub struct CorridorRun {
+    pub points: Vec<GridPoint>,
+    pub summaries: Vec<Summary>,
+    pub capturable: Vec<CapturableBand>,
+    pub theoretical: Vec<TheoreticalCorridor>,
+    pub stats: BatchStats,
+}
+
+/// Fly the grid; compute both corridors (theoretical by bisection over the grid's FPA span).
+pub fn corridor(
+    s: &Scenario,
+    speeds: &[f64],
+    fpas: &[f64],
+    theoretical_tol_deg: f64,
+) -> Result<CorridorRun, String> {
+    let cfg = RunConfig::from_scenario(s).map_err(|e| e.to_string())?;
+    let (points, cases) = speed_fpa_grid(s, &cfg, speeds, fpas).map_err(|e| e.to_string())?;
+    let (outs, stats) = run_batch_with_stats(&cfg, &cases);
+    let summaries: Vec<Summary> = outs.into_iter().map(|o| o.summary).collect();
+    let refs: Vec<&Summary> = summaries.iter().collect();
+    let cap = capturable(&points, &refs);
+    let theo = theoretical(
+        s,
+        speeds,
+        THEORETICAL_STEEP_DEG,
+        THEORETICAL_SHALLOW_DEG,
+        theoretical_tol_deg,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(CorridorRun {
+        points,
+        summaries,
+        capturable: cap,
+        theoretical: theo,
+        stats,
+    })
+}
+
+pub fn cases_columns(run: &CorridorRun) -> Vec<Column> {
+    let refs: Vec<&Summary> = run.summaries.iter().collect();
+    let mut cols = vec![
+        Column::U64("case_id", (0..run.points.len() as u64).collect()),
+        Column::F64(
+            "inertial_speed_km_s",
+            run.points.iter().map(|p| Some(p.speed_km_s)).collect(),
+        ),
+        Column::F64(
+            "flight_path_angle_deg",
+            run.points
+                .iter()
+                .map(|p| Some(p.flight_path_angle_deg))
+                .collect(),
+        ),
+    ];
+    cols.extend(summary_columns(&refs));
+    cols
+}
+
+pub fn corridor_columns(run: &CorridorRun) -> Vec<Column> {
+    let c = &run.capturable;
+    let theo = |v: f64| run.theoretical.iter().find(|t| t.speed_km_s == v);
+    vec![
+        Column::F64("speed_km_s", c.iter().map(|b| Some(b.speed_km_s)).collect()),
+        Column::F64(
+            "capturable_fpa_steep_deg",
+            c.iter().map(|b| b.fpa_steep_deg).collect(),
+        ),
+        Column::F64(
+            "capturable_fpa_shallow_deg",
+            c.iter().map(|b| b.fpa_shallow_deg).collect(),
+        ),
+        Column::F64(
+            "capturable_width_deg",
+            c.iter().map(|b| Some(b.width_deg)).collect(),
+        ),
+        Column::U64(
+            "target_matches",
+            c.iter().map(|b| b.target_matches as u64).collect(),
+        ),
+        Column::F64(
+            "theoretical_fpa_undershoot_deg",
+            c.iter()
+                .map(|b| theo(b.speed_km_s).and_then(|t| t.fpa_undershoot_deg))
+                .collect(),
+        ),
+        Column::F64(
+            "theoretical_fpa_overshoot_deg",
+            c.iter()
+                .map(|b| theo(b.speed_km_s).and_then(|t| t.fpa_overshoot_deg))
+                .collect(),
+        ),
+        Column::F64(
+            "theoretical_width_deg",
+            c.iter()
+                .map(|b| theo(b.speed_km_s).and_then(|t| t.width_deg))
+                .collect(),
+        ),
+    ]
+}
+
+/// Write DIR/cases.parquet, DIR/corridor.parquet and DIR/<map_stem>.{svg,png}.
+pub fn write_corridor(
+    dir: &Path,
+    run: &CorridorRun,
+    s: &Scenario,
+    command_line: &str,
+    title: &str,
+    map_stem: &str,
+) -> Result<(), String> {
+    let md = standard_metadata(&s.to_toml(), command_line);
+    write_parquet_atomic(&dir.join("cases.parquet"), cases_columns(run), &md)
+        .map_err(|e| e.to_string())?;
+    write_parquet_atomic(&dir.join("corridor.parquet"), corridor_columns(run), &md)
+        .map_err(|e| e.to_string())?;
+    let refs: Vec<&Summary> = run.summaries.iter().collect();
+    plots::corridor_map(&dir.join(map_stem), title, &run.points, &refs)
+}

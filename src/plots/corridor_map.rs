@@ -1,0 +1,108 @@
+//! Corridor map like thesis figure 4.28: one coloured cell per (flight-path angle, speed)
+//! case, by outcome class.
+
+use super::PlotResult;
+use crate::campaign::grid::GridPoint;
+use crate::engine::{Outcome, Summary};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+pub fn outcome_color(o: Outcome) -> RGBColor {
+    match o {
+        Outcome::TargetMatch => RGBColor(46, 160, 67),
+        Outcome::TargetMiss => RGBColor(120, 170, 230),
+        Outcome::Crash => RGBColor(60, 60, 60),
+        Outcome::StructureFailure => RGBColor(220, 50, 47),
+        Outcome::MaxHeatFlux => RGBColor(245, 150, 30),
+        Outcome::Burnout => RGBColor(150, 80, 180),
+        Outcome::Failed => RGBColor(255, 0, 255),
+    }
+}
+
+fn step_of(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v.windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min)
+        .min(1.0e9)
+}
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    pts: &[GridPoint],
+    sums: &[&Summary],
+) -> PlotResult {
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+    let xs: Vec<f64> = pts.iter().map(|p| p.flight_path_angle_deg).collect();
+    let ys: Vec<f64> = pts.iter().map(|p| p.speed_km_s).collect();
+    let (dx, dy) = (step_of(xs.clone()), step_of(ys.clone()));
+    let dx = if dx.is_finite() { dx } else { 1.0 };
+    let dy = if dy.is_finite() { dy } else { 0.25 };
+    let (x0, x1) = (
+        xs.iter().cloned().fold(f64::INFINITY, f64::min) - dx / 2.0,
+        xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) + dx / 2.0,
+    );
+    let (y0, y1) = (
+        ys.iter().cloned().fold(f64::INFINITY, f64::min) - dy / 2.0,
+        ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max) + dy / 2.0,
+    );
+    let (plot, legend) = root.split_horizontally(root.dim_in_pixel().0 - 190);
+    let mut chart = ChartBuilder::on(&plot)
+        .caption(title, ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("entry flight-path angle [deg]")
+        .y_desc("entry inertial speed [km/s]")
+        .disable_mesh()
+        .draw()
+        .map_err(e)?;
+    chart
+        .draw_series(pts.iter().zip(sums).map(|(p, s)| {
+            let (x, y) = (p.flight_path_angle_deg, p.speed_km_s);
+            Rectangle::new(
+                [(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)],
+                outcome_color(s.outcome).filled(),
+            )
+        }))
+        .map_err(e)?;
+    let present: Vec<Outcome> = Outcome::ALL
+        .iter()
+        .copied()
+        .filter(|o| sums.iter().any(|s| s.outcome == *o))
+        .collect();
+    for (i, o) in present.iter().enumerate() {
+        let y = 60 + 28 * i as i32;
+        legend
+            .draw(&Rectangle::new(
+                [(10, y), (30, y + 18)],
+                outcome_color(*o).filled(),
+            ))
+            .map_err(e)?;
+        legend
+            .draw(&Text::new(
+                o.as_str().to_string(),
+                (38, y + 2),
+                ("sans-serif", 15),
+            ))
+            .map_err(e)?;
+    }
+    Ok(())
+}
+
+/// Write `<stem>.svg` and `<stem>.png`.
+pub fn corridor_map(stem: &Path, title: &str, pts: &[GridPoint], sums: &[&Summary]) -> PlotResult {
+    super::svg_and_png(
+        stem,
+        (900, 520),
+        |r| draw(r, title, pts, sums),
+        |r| draw(r, title, pts, sums),
+    )
+}

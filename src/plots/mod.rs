@@ -1,0 +1,67 @@
+//! Figures as SVG and PNG (plotters). PNG text uses the embedded DejaVu Sans
+//! (data/fonts, free license), so no system fonts are needed.
+
+mod corridor_map;
+mod lines;
+
+pub use corridor_map::corridor_map;
+pub use lines::{line_plot, scatter_plot, Series};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+static FONT: &[u8] = include_bytes!("../../data/fonts/DejaVuSans.ttf");
+static INIT: Once = Once::new();
+
+fn init_font() {
+    INIT.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+pub type PlotResult = Result<(), String>;
+
+fn tmp(path: &Path) -> PathBuf {
+    let mut n = path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
+    n.push(format!(".tmp-{}", std::process::id()));
+    // keep the extension last so that the backend picks the right encoder
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("png");
+    n.push(format!(".{ext}"));
+    path.with_file_name(n)
+}
+
+/// Draw the same figure to `<stem>.svg` and `<stem>.png`, each written atomically.
+pub fn svg_and_png(
+    stem: &Path,
+    size: (u32, u32),
+    draw: impl Fn(&DrawingArea<SVGBackend, Shift>) -> PlotResult,
+    draw_png: impl Fn(&DrawingArea<BitMapBackend, Shift>) -> PlotResult,
+) -> PlotResult {
+    init_font();
+    if let Some(dir) = stem.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let svg = stem.with_extension("svg");
+    let png = stem.with_extension("png");
+    let (ts, tp) = (tmp(&svg), tmp(&png));
+    {
+        let root = SVGBackend::new(&ts, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        draw(&root)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    {
+        let root = BitMapBackend::new(&tp, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        draw_png(&root)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    std::fs::rename(&ts, &svg).map_err(|e| format!("{}: {e}", svg.display()))?;
+    std::fs::rename(&tp, &png).map_err(|e| format!("{}: {e}", png.display()))?;
+    Ok(())
+}
