@@ -10,9 +10,11 @@ pub mod campaign;
 pub mod engine;
 pub mod frames;
 pub mod guidance;
+pub mod montecarlo;
 pub mod orbit;
 pub mod output;
 pub mod plots;
+pub mod rng;
 pub mod scenario;
 pub mod simulate;
 

@@ -74,6 +74,32 @@ enum Cmd {
         #[arg(long, default_value_t = 0.001)]
         theoretical_tol_deg: f64,
     },
+    /// Monte Carlo dispersion campaign (scenario [dispersions]) streamed to DIR/cases.parquet.
+    Montecarlo {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        #[arg(long, default_value_t = 1000)]
+        cases: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Run the case ids congruent to K mod M.
+        #[arg(long, default_value = "0/1")]
+        shard: String,
+        /// Continue an interrupted run from its completed parts.
+        #[arg(long)]
+        resume: bool,
+        #[arg(long)]
+        out: PathBuf,
+        /// Time histories for `first:N` or `every:K` case ids -> DIR/histories.parquet.
+        #[arg(long)]
+        histories: Option<String>,
+        /// Cases per part file and row group (bounds memory).
+        #[arg(long, default_value_t = 16384)]
+        batch_cases: usize,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Throughput: fly N open-loop cases spread around the scenario entry, print cases/s.
     Throughput {
         #[command(flatten)]
@@ -191,6 +217,52 @@ fn run(cli: Cli) -> Result<(), String> {
                 out.display()
             );
             print_stats("corridor", &run.stats);
+        }
+        Cmd::Montecarlo {
+            sc,
+            cases,
+            seed,
+            shard,
+            resume,
+            out,
+            histories,
+            batch_cases,
+            quiet,
+        } => {
+            use std::io::IsTerminal;
+            let s = load(&sc)?;
+            let opts = aerocap::montecarlo::McOptions {
+                cases,
+                seed,
+                shard: aerocap::montecarlo::Shard::parse(&shard)?,
+                resume,
+                out: out.clone(),
+                histories: histories
+                    .as_deref()
+                    .map(aerocap::montecarlo::HistorySelection::parse)
+                    .transpose()?
+                    .unwrap_or(aerocap::montecarlo::HistorySelection::None),
+                batch_cases,
+                progress: !quiet && std::io::stderr().is_terminal(),
+                command_line: command_line(),
+                stop_after_parts: None,
+            };
+            let r = aerocap::montecarlo::run(&s, &opts)?;
+            if let Some(st) = &r.stats {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(st).map_err(|e| e.to_string())?
+                );
+            }
+            println!(
+                "{} cases in shard ({} run, {} resumed) in {:.2} s = {:.1} cases/s; wrote {}/cases.parquet, summary.json",
+                r.cases_in_shard,
+                r.cases_run,
+                r.cases_resumed,
+                r.wall_s,
+                r.cases_per_s,
+                out.display()
+            );
         }
         Cmd::Budget { sc, json } => {
             let b = budget::budget(&load(&sc)?);

@@ -41,6 +41,7 @@ pub fn case_from_scenario(s: &Scenario, cfg: &RunConfig, record: bool) -> CaseSp
         nominal_ballistic_coefficient_kg_m2: s.vehicle.ballistic_coefficient_kg_m2,
         nominal_lift_to_drag: s.vehicle.lift_to_drag,
         record,
+        density_gm: None,
     }
 }
 

@@ -97,6 +97,14 @@ pub fn speed_fpa_grid(
     Ok((pts, cases))
 }
 
+/// The entry speed of whichever convention the scenario uses.
+pub fn entry_speed(s: &Scenario) -> f64 {
+    match s.entry.frame {
+        crate::scenario::EntryFrame::Relative => s.entry.relative_speed_km_s.unwrap_or(f64::NAN),
+        _ => s.entry.inertial_speed_km_s.unwrap_or(f64::NAN),
+    }
+}
+
 /// Set the entry speed of whichever convention the scenario uses.
 pub fn set_speed(s: &mut Scenario, v: f64) {
     match s.entry.frame {

@@ -51,4 +51,19 @@ pub struct CaseSpec {
     pub nominal_lift_to_drag: f64,
     /// Keep every step's state for output.
     pub record: bool,
+    /// Truth density perturbation along the path (Monte Carlo), on top of `density_scale`.
+    pub density_gm: Option<GaussMarkov>,
+}
+
+/// First-order Gauss-Markov density perturbation in path length s:
+/// delta(s + ds) = phi delta(s) + sigma sqrt(1 - phi^2) w,  phi = exp(-ds / L),  w ~ N(0, 1),
+/// delta(0) ~ N(0, sigma^2) (stationary); truth density x (1 + delta), floored at 0.
+/// Updated once per integration step from the step's planet-relative path length.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaussMarkov {
+    pub sigma: f64,
+    pub correlation_length_km: f64,
+    /// Stream seed: the noise of a case depends on (seed, case_id) only.
+    pub seed: u64,
+    pub case_id: u64,
 }

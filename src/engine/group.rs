@@ -1,12 +1,13 @@
 //! One lane group: four SIMD lanes stepped in lockstep, refilled from a queue of cases.
 
-use super::case::{BankProgram, CaseSpec};
+use super::case::{BankProgram, CaseSpec, GaussMarkov};
 use super::config::{RunConfig, G0_M_S2};
 use super::events;
 use super::record::{LaneSample, Trajectory};
 use super::summary::{summarize, LaneEnd, LaneStatus};
 use super::CaseOutput;
 use crate::guidance::predguid::{predictor, LaneGuidance, Nav, PredGuidParams, Request};
+use crate::rng::{CaseRng, STREAM_DENSITY_GM};
 use aerocap_kernels::{
     aero, f64x4, rk4, DensityModel, Diagnostics, Dynamics, LaneParams, State, LANES, V3,
 };
@@ -39,7 +40,37 @@ impl GroupCounters {
     }
 }
 
+/// A lane's Gauss-Markov density state.
+struct GmLane {
+    spec: GaussMarkov,
+    delta: f64,
+    rng: CaseRng,
+    base_scale: f64,
+}
+
+impl GmLane {
+    fn new(spec: GaussMarkov, base_scale: f64) -> GmLane {
+        let mut rng = CaseRng::new(spec.seed, spec.case_id, STREAM_DENSITY_GM);
+        let delta = spec.sigma * rng.normal();
+        GmLane {
+            spec,
+            delta,
+            rng,
+            base_scale,
+        }
+    }
+    fn scale(&self) -> f64 {
+        (self.base_scale * (1.0 + self.delta)).max(0.0)
+    }
+    fn advance(&mut self, path_km: f64) {
+        let phi = (-path_km / self.spec.correlation_length_km).exp();
+        self.delta =
+            phi * self.delta + self.spec.sigma * (1.0 - phi * phi).sqrt() * self.rng.normal();
+    }
+}
+
 struct Slot {
+    gm: Option<GmLane>,
     case: usize,
     steps: u64,
     bank_rad: f64,
@@ -324,7 +355,12 @@ pub(crate) fn run_chunk(
                     .as_ref()
                     .map_or_else(|| c.bank.bank_at_rad(0.0), |g| g.commanded_bank_rad);
                 lanes.load(cfg, lane, c, bank);
+                let gm = c.density_gm.map(|spec| GmLane::new(spec, c.density_scale));
+                if let Some(g) = gm.as_ref() {
+                    set(&mut lanes.p.density_scale, lane, g.scale());
+                }
                 *slot = Some(Slot {
+                    gm,
                     case: next,
                     steps: 0,
                     bank_rad: bank,
@@ -391,6 +427,20 @@ pub(crate) fn run_chunk(
         }
 
         let h = dt.min(t_max - lanes.t);
+        // Gauss-Markov density: advance by this step's path length, hold over the step.
+        for (lane, slot) in slots.iter_mut().enumerate() {
+            let Some(s) = slot.as_mut() else { continue };
+            let first = s.steps == 0;
+            if let Some(g) = s.gm.as_mut() {
+                if !first {
+                    let v = DVec3::from(lanes.y.v.lane(lane));
+                    let r = DVec3::from(lanes.y.r.lane(lane));
+                    let v_rel = v - DVec3::new(0.0, 0.0, cfg.planet.omega_rad_s).cross(r);
+                    g.advance(v_rel.length() * get(h, lane));
+                }
+                set(&mut lanes.p.density_scale, lane, g.scale());
+            }
+        }
         let (mut y1, d0) = rk4::step_with_diagnostics(&dy, &lanes.y, &lanes.p, h);
         counters.group_steps += 1;
         counters.group_derivative_evals += 4;

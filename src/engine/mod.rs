@@ -16,7 +16,7 @@ mod record;
 mod summary;
 
 pub use batch::{run_batch, run_batch_with_stats, BatchStats};
-pub use case::{BankProgram, CaseSpec};
+pub use case::{BankProgram, CaseSpec, GaussMarkov};
 pub use config::{RunConfig, RunConfigError, G0_M_S2};
 pub use record::{Trajectory, TrajectoryRow};
 pub use summary::{LaneStatus, Outcome, Summary};

@@ -4,7 +4,9 @@ mod parquet_file;
 mod summary_text;
 mod trajectory;
 
-pub use parquet_file::{write_parquet_atomic, Column, OutputError};
+pub use parquet_file::{
+    columns_to_batch, temporary_path, write_parquet_atomic, writer_properties, Column, OutputError,
+};
 pub use summary_text::render_summary;
 pub use trajectory::{trajectory_columns, write_trajectory};
 

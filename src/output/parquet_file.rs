@@ -26,6 +26,29 @@ pub enum Column {
 }
 
 impl Column {
+    /// The same column with `other`'s values appended (same name and type).
+    pub fn append(self, other: Column) -> Column {
+        match (self, other) {
+            (Column::F64(n, mut a), Column::F64(_, b)) => {
+                a.extend(b);
+                Column::F64(n, a)
+            }
+            (Column::U64(n, mut a), Column::U64(_, b)) => {
+                a.extend(b);
+                Column::U64(n, a)
+            }
+            (Column::Bool(n, mut a), Column::Bool(_, b)) => {
+                a.extend(b);
+                Column::Bool(n, a)
+            }
+            (Column::Str(n, mut a), Column::Str(_, b)) => {
+                a.extend(b);
+                Column::Str(n, a)
+            }
+            (a, _) => a,
+        }
+    }
+
     fn field(&self) -> Field {
         match self {
             Column::F64(n, _) => Field::new(*n, DataType::Float64, true),
@@ -53,6 +76,31 @@ fn tmp_path(path: &Path) -> PathBuf {
     path.with_file_name(name)
 }
 
+/// Columns as one Arrow record batch.
+pub fn columns_to_batch(columns: Vec<Column>) -> Result<RecordBatch, String> {
+    let fields: Vec<Field> = columns.iter().map(Column::field).collect();
+    let schema = Arc::new(Schema::new(fields));
+    let arrays: Vec<ArrayRef> = columns.into_iter().map(Column::array).collect();
+    RecordBatch::try_new(schema, arrays).map_err(|e| e.to_string())
+}
+
+/// Writer properties of every aerocap file (Snappy, key-value metadata).
+pub fn writer_properties(metadata: &[(String, String)]) -> WriterProperties {
+    let kv = metadata
+        .iter()
+        .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+        .collect();
+    WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .set_key_value_metadata(Some(kv))
+        .build()
+}
+
+/// The temporary name a file is written under before its rename.
+pub fn temporary_path(path: &Path) -> PathBuf {
+    tmp_path(path)
+}
+
 /// Write `columns` as one Parquet file with key-value `metadata`, atomically: the data goes
 /// to `<path>.tmp-<pid>` and is renamed over `path` only once complete.
 pub fn write_parquet_atomic(
@@ -69,21 +117,12 @@ pub fn write_parquet_atomic(
         path: p.clone(),
         message: e.to_string(),
     };
-    let fields: Vec<Field> = columns.iter().map(Column::field).collect();
-    let schema = Arc::new(Schema::new(fields));
-    let arrays: Vec<ArrayRef> = columns.into_iter().map(Column::array).collect();
-    let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| OutputError::Parquet {
+    let batch = columns_to_batch(columns).map_err(|message| OutputError::Parquet {
         path: p.clone(),
-        message: e.to_string(),
+        message,
     })?;
-    let kv = metadata
-        .iter()
-        .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
-        .collect();
-    let props = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
-        .set_key_value_metadata(Some(kv))
-        .build();
+    let schema = batch.schema();
+    let props = writer_properties(metadata);
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(io)?;
     }

@@ -26,6 +26,133 @@ pub struct Scenario {
     pub constraints: Constraints,
     pub sim: Sim,
     pub budget: BudgetCfg,
+    pub dispersions: DispersionsCfg,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DistributionKind {
+    None,
+    Normal,
+    Uniform,
+    TruncatedNormal,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DispersionsCfg {
+    pub truncation_sigmas: f64,
+    pub entry_speed_distribution: DistributionKind,
+    pub entry_speed_sigma_km_s: f64,
+    pub entry_speed_half_width_km_s: f64,
+    pub flight_path_angle_distribution: DistributionKind,
+    pub flight_path_angle_sigma_deg: f64,
+    pub flight_path_angle_half_width_deg: f64,
+    pub heading_distribution: DistributionKind,
+    pub heading_sigma_deg: f64,
+    pub heading_half_width_deg: f64,
+    pub latitude_distribution: DistributionKind,
+    pub latitude_sigma_deg: f64,
+    pub latitude_half_width_deg: f64,
+    pub density_bias_distribution: DistributionKind,
+    pub density_bias_sigma: f64,
+    pub density_bias_half_width: f64,
+    pub density_gm_sigma: f64,
+    pub density_gm_correlation_length_km: f64,
+    pub lift_to_drag_scale_distribution: DistributionKind,
+    pub lift_to_drag_scale_sigma: f64,
+    pub lift_to_drag_scale_half_width: f64,
+    pub ballistic_coefficient_scale_distribution: DistributionKind,
+    pub ballistic_coefficient_scale_sigma: f64,
+    pub ballistic_coefficient_scale_half_width: f64,
+    pub nose_radius_distribution: DistributionKind,
+    pub nose_radius_sigma_m: f64,
+    pub nose_radius_half_width_m: f64,
+}
+
+/// One parameter's distribution (additive draw around zero).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dist {
+    pub kind: DistributionKind,
+    pub sigma: f64,
+    pub half_width: f64,
+}
+
+impl DispersionsCfg {
+    /// (name, distribution) for every dispersed parameter, in draw order.
+    pub fn parameters(&self) -> [(&'static str, Dist); 8] {
+        let d = |kind, sigma, half_width| Dist {
+            kind,
+            sigma,
+            half_width,
+        };
+        [
+            (
+                "entry_speed",
+                d(
+                    self.entry_speed_distribution,
+                    self.entry_speed_sigma_km_s,
+                    self.entry_speed_half_width_km_s,
+                ),
+            ),
+            (
+                "flight_path_angle",
+                d(
+                    self.flight_path_angle_distribution,
+                    self.flight_path_angle_sigma_deg,
+                    self.flight_path_angle_half_width_deg,
+                ),
+            ),
+            (
+                "heading",
+                d(
+                    self.heading_distribution,
+                    self.heading_sigma_deg,
+                    self.heading_half_width_deg,
+                ),
+            ),
+            (
+                "latitude",
+                d(
+                    self.latitude_distribution,
+                    self.latitude_sigma_deg,
+                    self.latitude_half_width_deg,
+                ),
+            ),
+            (
+                "density_bias",
+                d(
+                    self.density_bias_distribution,
+                    self.density_bias_sigma,
+                    self.density_bias_half_width,
+                ),
+            ),
+            (
+                "lift_to_drag_scale",
+                d(
+                    self.lift_to_drag_scale_distribution,
+                    self.lift_to_drag_scale_sigma,
+                    self.lift_to_drag_scale_half_width,
+                ),
+            ),
+            (
+                "ballistic_coefficient_scale",
+                d(
+                    self.ballistic_coefficient_scale_distribution,
+                    self.ballistic_coefficient_scale_sigma,
+                    self.ballistic_coefficient_scale_half_width,
+                ),
+            ),
+            (
+                "nose_radius",
+                d(
+                    self.nose_radius_distribution,
+                    self.nose_radius_sigma_m,
+                    self.nose_radius_half_width_m,
+                ),
+            ),
+        ]
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -452,6 +452,67 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
         }
     }
 
+    let d = &s.dispersions;
+    Check::range(
+        "dispersions.truncation_sigmas",
+        d.truncation_sigmas,
+        0.1,
+        10.0,
+        false,
+        false,
+        "",
+    )?;
+    for (name, dist) in d.parameters() {
+        Check::range(
+            &format!("dispersions.{name} sigma"),
+            dist.sigma,
+            0.0,
+            1e3,
+            false,
+            false,
+            "(>= 0)",
+        )?;
+        Check::range(
+            &format!("dispersions.{name} half width"),
+            dist.half_width,
+            0.0,
+            1e3,
+            false,
+            false,
+            "(>= 0)",
+        )?;
+    }
+    for (name, dist) in [
+        ("density_bias", d.parameters()[4].1),
+        ("lift_to_drag_scale", d.parameters()[5].1),
+        ("ballistic_coefficient_scale", d.parameters()[6].1),
+    ] {
+        // A multiplicative factor 1 + draw must stay positive.
+        Check::range(
+            &format!("dispersions.{name}_half_width"),
+            dist.half_width,
+            0.0,
+            1.0,
+            false,
+            true,
+            "(factor 1 + draw stays > 0)",
+        )?;
+    }
+    Check::range(
+        "dispersions.density_gm_sigma",
+        d.density_gm_sigma,
+        0.0,
+        1.0,
+        false,
+        true,
+        "",
+    )?;
+    Check::positive(
+        "dispersions.density_gm_correlation_length_km",
+        d.density_gm_correlation_length_km,
+        "km",
+    )?;
+
     let b = &s.budget;
     Check::positive("budget.earth_mu_km3_s2", b.earth_mu_km3_s2, "km^3/s^2")?;
     Check::positive("budget.earth_radius_km", b.earth_radius_km, "km")?;

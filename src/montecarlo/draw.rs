@@ -1,0 +1,82 @@
+//! Drawing one case's truth from the scenario's `[dispersions]`.
+
+use crate::engine::{CaseSpec, GaussMarkov, RunConfig};
+use crate::rng::{CaseRng, STREAM_INPUTS};
+use crate::scenario::{Dist, DistributionKind, Scenario};
+use crate::simulate::case_from_scenario;
+
+/// The drawn inputs of a case (what the dataset records).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Drawn {
+    pub entry_speed_km_s: f64,
+    pub flight_path_angle_deg: f64,
+    pub heading_deg: f64,
+    pub latitude_deg: f64,
+    /// Truth density factor (1 + draw).
+    pub density_bias: f64,
+    pub lift_to_drag_scale: f64,
+    pub ballistic_coefficient_scale: f64,
+    pub nose_radius_m: f64,
+}
+
+fn sample(rng: &mut CaseRng, d: Dist, truncation_sigmas: f64) -> f64 {
+    // Draw order is fixed; a "none" parameter draws nothing, so changing one parameter's
+    // kind changes the later parameters' draws, never another case's.
+    match d.kind {
+        DistributionKind::None => 0.0,
+        DistributionKind::Normal => d.sigma * rng.normal(),
+        DistributionKind::TruncatedNormal => d.sigma * rng.truncated_normal(truncation_sigmas),
+        DistributionKind::Uniform => d.half_width * (2.0 * rng.uniform() - 1.0),
+    }
+}
+
+/// The dispersed case `case_id` of `seed`. The guidance's nominal vehicle stays the scenario's.
+pub fn draw_case(
+    s: &Scenario,
+    cfg: &RunConfig,
+    seed: u64,
+    case_id: u64,
+    record: bool,
+) -> (CaseSpec, Drawn) {
+    let d = &s.dispersions;
+    let mut rng = CaseRng::new(seed, case_id, STREAM_INPUTS);
+    let p = d.parameters();
+    let mut x = [0.0; 8];
+    for (i, (_, dist)) in p.iter().enumerate() {
+        x[i] = sample(&mut rng, *dist, d.truncation_sigmas);
+    }
+    let mut c = s.clone();
+    let v0 = crate::campaign::grid::entry_speed(s);
+    crate::campaign::grid::set_speed(&mut c, v0 + x[0]);
+    c.entry.flight_path_angle_deg += x[1];
+    c.entry.heading_deg += x[2];
+    c.entry.latitude_deg = (c.entry.latitude_deg + x[3]).clamp(-89.999, 89.999);
+    c.vehicle.nose_radius_m = (c.vehicle.nose_radius_m + x[7]).max(1e-3);
+    let drawn = Drawn {
+        entry_speed_km_s: v0 + x[0],
+        flight_path_angle_deg: c.entry.flight_path_angle_deg,
+        heading_deg: c.entry.heading_deg,
+        latitude_deg: c.entry.latitude_deg,
+        density_bias: 1.0 + x[4],
+        lift_to_drag_scale: 1.0 + x[5],
+        ballistic_coefficient_scale: 1.0 + x[6],
+        nose_radius_m: c.vehicle.nose_radius_m,
+    };
+    let mut spec = case_from_scenario(&c, cfg, record);
+    spec.density_scale = s.atmosphere.density_scale * drawn.density_bias;
+    spec.lift_to_drag = s.vehicle.lift_to_drag * drawn.lift_to_drag_scale;
+    spec.ballistic_coefficient_kg_m2 =
+        s.vehicle.ballistic_coefficient_kg_m2 * drawn.ballistic_coefficient_scale;
+    // The guidance believes the nominal vehicle.
+    spec.nominal_ballistic_coefficient_kg_m2 = s.vehicle.ballistic_coefficient_kg_m2;
+    spec.nominal_lift_to_drag = s.vehicle.lift_to_drag;
+    if d.density_gm_sigma > 0.0 {
+        spec.density_gm = Some(GaussMarkov {
+            sigma: d.density_gm_sigma,
+            correlation_length_km: d.density_gm_correlation_length_km,
+            seed,
+            case_id,
+        });
+    }
+    (spec, drawn)
+}
