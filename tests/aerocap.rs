@@ -11,6 +11,8 @@ mod inputs;
 mod lanes;
 #[path = "suite/predguid_parts.rs"]
 mod predguid_parts;
+#[path = "suite/campaigns.rs"]
+mod campaigns;
 #[path = "suite/regression.rs"]
 mod regression;
 #[path = "suite/validation_budget.rs"]

@@ -1,0 +1,189 @@
+//! Campaigns: Monte Carlo composition (shards, resume, threads), dispersion statistics, and
+//! the corridor maps' shape.
+
+use crate::common::*;
+use aerocap::montecarlo::{self, draw_case, HistorySelection, McOptions, Shard};
+use arrow::record_batch::RecordBatch;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use std::path::{Path, PathBuf};
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("aerocap-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn opts(out: &Path, cases: u64, shard: Shard) -> McOptions {
+    McOptions {
+        cases,
+        seed: 42,
+        shard,
+        resume: false,
+        out: out.to_path_buf(),
+        histories: HistorySelection::None,
+        batch_cases: 37,
+        progress: false,
+        command_line: "test".into(),
+        stop_after_parts: None,
+    }
+}
+
+/// Every row of cases.parquet as (case_id, debug text of the row): Debug of f64 round-trips,
+/// so equal text = equal bits.
+fn rows(path: &Path) -> Vec<(u64, String)> {
+    let f = std::fs::File::open(path).unwrap();
+    let r = ParquetRecordBatchReaderBuilder::try_new(f).unwrap().build().unwrap();
+    let batches: Vec<RecordBatch> = r.map(|b| b.unwrap()).collect();
+    let mut out = vec![];
+    for b in &batches {
+        let ids = b.column_by_name("case_id").unwrap().as_any().downcast_ref::<arrow::array::UInt64Array>().unwrap().clone();
+        for i in 0..b.num_rows() {
+            let cells: Vec<String> = b.columns().iter().map(|c| format!("{:?}", c.slice(i, 1))).collect();
+            out.push((ids.value(i), cells.join("|")));
+        }
+    }
+    out
+}
+
+#[test]
+fn validation_montecarlo_shards_resume_threads_compose() {
+    let s = scenario(&[]);
+    let n = 120;
+    let whole = tmpdir("mc-whole");
+    let r = montecarlo::run(&s, &opts(&whole, n, Shard { index: 0, count: 1 })).unwrap();
+    assert!(r.complete && r.cases_run == n);
+    let reference = rows(&whole.join("cases.parquet"));
+    assert_eq!(reference.len(), n as usize);
+    assert!(reference.windows(2).all(|w| w[0].0 < w[1].0), "rows in case_id order");
+
+    // Union of 3 strided shards = the whole run, bit for bit.
+    let mut union = vec![];
+    for k in 0..3 {
+        let d = tmpdir(&format!("mc-shard{k}"));
+        montecarlo::run(&s, &opts(&d, n, Shard { index: k, count: 3 })).unwrap();
+        let part = rows(&d.join("cases.parquet"));
+        assert!(part.iter().all(|(id, _)| id % 3 == k));
+        union.extend(part);
+        let _ = std::fs::remove_dir_all(&d);
+    }
+    union.sort_by_key(|r| r.0);
+    assert!(union == reference, "shard union differs from the single run");
+
+    // Killed after 2 parts, then resumed: identical, and the finished parts are not recomputed.
+    let d = tmpdir("mc-resume");
+    let mut o = opts(&d, n, Shard { index: 0, count: 1 });
+    o.stop_after_parts = Some(2);
+    let first = montecarlo::run(&s, &o).unwrap();
+    assert!(!first.complete && !d.join("cases.parquet").exists());
+    o.stop_after_parts = None;
+    o.resume = true;
+    let second = montecarlo::run(&s, &o).unwrap();
+    assert_eq!(second.cases_resumed, 74, "2 parts of 37 reused");
+    assert_eq!(second.cases_run, n - 74);
+    assert!(rows(&d.join("cases.parquet")) == reference, "resumed run differs");
+    let _ = std::fs::remove_dir_all(&d);
+
+    // One thread instead of all.
+    let d = tmpdir("mc-1thread");
+    let one = scenario(&["sim.threads=1"]);
+    montecarlo::run(&one, &opts(&d, n, Shard { index: 0, count: 1 })).unwrap();
+    let a: Vec<String> = rows(&d.join("cases.parquet")).into_iter().map(|r| r.1).collect();
+    let b: Vec<String> = reference.iter().map(|r| r.1.clone()).collect();
+    assert!(a == b, "thread count changed results");
+    let _ = std::fs::remove_dir_all(&d);
+
+    // summary.json agrees with the rows.
+    let sj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(whole.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(sj["cases"], n);
+    let _ = std::fs::remove_dir_all(&whole);
+}
+
+#[test]
+fn validation_zero_dispersions_reproduce_the_nominal_case() {
+    let sets = [
+        "dispersions.entry_speed_distribution=none",
+        "dispersions.flight_path_angle_distribution=none",
+        "dispersions.heading_distribution=none",
+        "dispersions.latitude_distribution=none",
+        "dispersions.density_bias_distribution=none",
+        "dispersions.density_gm_sigma=0",
+        "dispersions.lift_to_drag_scale_distribution=none",
+        "dispersions.ballistic_coefficient_scale_distribution=none",
+    ];
+    let s = scenario(&sets);
+    let cfg = config(&s);
+    let nominal = run(&s, false).summary;
+    for id in [0, 7, 123_456] {
+        let (spec, _) = draw_case(&s, &cfg, 9, id, false);
+        let out = aerocap::engine::run_batch(&cfg, &[spec]);
+        assert_eq!(crate::lanes::bits(&out[0].summary), crate::lanes::bits(&nominal), "case {id}");
+    }
+}
+
+#[test]
+fn validation_dispersion_draws_match_their_distributions() {
+    // 10^5 draws per parameter: mean and standard deviation within 4 standard errors of the
+    // distribution's (normal sigma; uniform half-width / sqrt(3); truncated normal at +-3
+    // sigma: sigma * sqrt(1 - 2*3*phi(3)/(2*Phi(3)-1)) = 0.98658 sigma).
+    let s = scenario(&[
+        "dispersions.entry_speed_distribution=normal",
+        "dispersions.entry_speed_sigma_km_s=0.01",
+        "dispersions.flight_path_angle_distribution=truncated-normal",
+        "dispersions.flight_path_angle_sigma_deg=0.2",
+        "dispersions.density_bias_distribution=uniform",
+        "dispersions.density_bias_half_width=0.3",
+    ]);
+    let cfg = config(&s);
+    let n = 100_000;
+    let draws: Vec<_> = (0..n).map(|id| draw_case(&s, &cfg, 2024, id, false).1).collect();
+    let check = |name: &str, xs: Vec<f64>, mean: f64, sd: f64| {
+        let m = xs.iter().sum::<f64>() / n as f64;
+        let v = xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n as f64 - 1.0);
+        let se_mean = sd / (n as f64).sqrt();
+        // Normal-theory SE of the SD; uniform and truncated normal have lower kurtosis, so
+        // their true SE is smaller still.
+        let se_sd = sd / (2.0 * (n as f64 - 1.0)).sqrt();
+        println!("{name}: mean {m:.6} (expect {mean}), sd {:.6} (expect {sd:.6})", v.sqrt());
+        assert!((m - mean).abs() < 4.0 * se_mean, "{name} mean {m}");
+        assert!((v.sqrt() - sd).abs() < 4.0 * se_sd, "{name} sd {}", v.sqrt());
+    };
+    check("entry speed", draws.iter().map(|d| d.entry_speed_km_s).collect(), 6.0, 0.01);
+    check("flight-path angle", draws.iter().map(|d| d.flight_path_angle_deg).collect(), -15.0, 0.2 * 0.986_58);
+    assert!(draws.iter().all(|d| (d.flight_path_angle_deg + 15.0).abs() <= 0.6 + 1e-12), "truncated at 3 sigma");
+    check("density bias", draws.iter().map(|d| d.density_bias).collect(), 1.0, 0.3 / 3f64.sqrt());
+    assert!(draws.iter().all(|d| (d.density_bias - 1.0).abs() <= 0.3));
+}
+
+#[test]
+fn validation_corridor_maps_have_the_thesis_shape() {
+    // Every thesis configuration (section 4.3): crash (or a structural limit) at the steep end,
+    // target miss at the shallow end; the baseline matches at 6 km/s around -15 deg.
+    let speeds = [5.0, 6.0, 7.0];
+    let fpas: Vec<f64> = (0..=50).map(|i| -30.0 + 0.5 * i as f64).collect();
+    for (ld, beta) in [(1.5, 1025.0), (1.0, 1025.0), (2.0, 1025.0), (1.5, 683.33), (1.5, 1366.67)] {
+        let s = scenario(&[&format!("vehicle.lift_to_drag={ld}"), &format!("vehicle.ballistic_coefficient_kg_m2={beta}")]);
+        let r = aerocap::campaign::jobs::corridor(&s, &speeds, &fpas, 0.01).unwrap();
+        for (k, v) in speeds.iter().enumerate() {
+            let row = &r.summaries[k * fpas.len()..(k + 1) * fpas.len()];
+            let steep = row[0].outcome;
+            let shallow = row[fpas.len() - 1].outcome;
+            assert!(
+                matches!(steep, aerocap::engine::Outcome::Crash | aerocap::engine::Outcome::StructureFailure),
+                "L/D {ld} beta {beta} {v} km/s: steep end {steep:?}"
+            );
+            assert_eq!(shallow, aerocap::engine::Outcome::TargetMiss, "L/D {ld} beta {beta} {v} km/s: shallow end");
+        }
+        if (ld, beta) == (1.5, 1025.0) {
+            let mid = &r.summaries[fpas.len()..2 * fpas.len()];
+            for g in [-16.0, -15.5, -15.0, -14.5, -14.0] {
+                let i = fpas.iter().position(|&x| x == g).unwrap();
+                assert_eq!(mid[i].outcome, aerocap::engine::Outcome::TargetMatch, "6 km/s, {g} deg");
+            }
+            let band = r.capturable.iter().find(|b| b.speed_km_s == 6.0).unwrap();
+            assert!(band.fpa_steep_deg.unwrap() <= -15.0 && band.fpa_shallow_deg.unwrap() >= -15.0);
+            // The theoretical corridor contains the guided one.
+            let t = r.theoretical.iter().find(|t| t.speed_km_s == 6.0).unwrap();
+            assert!(t.fpa_undershoot_deg.unwrap() < band.fpa_steep_deg.unwrap() && t.fpa_overshoot_deg.unwrap() > band.fpa_shallow_deg.unwrap(), "{t:?} vs {band:?}");
+        }
+    }
+}
