@@ -17,5 +17,6 @@ pub mod plots;
 pub mod rng;
 pub mod scenario;
 pub mod simulate;
+pub mod study;
 
 pub use aerocap_kernels as kernels;

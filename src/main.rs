@@ -74,6 +74,15 @@ enum Cmd {
         #[arg(long, default_value_t = 0.001)]
         theoretical_tol_deg: f64,
     },
+    /// Whole studies: `study thesis --out DIR` runs the thesis's chapter 4 and writes DIR/report.md.
+    Study {
+        /// Which study (only `thesis` for now).
+        name: String,
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        #[arg(long, default_value = "out/thesis")]
+        out: PathBuf,
+    },
     /// Monte Carlo dispersion campaign (scenario [dispersions]) streamed to DIR/cases.parquet.
     Montecarlo {
         #[command(flatten)]
@@ -217,6 +226,19 @@ fn run(cli: Cli) -> Result<(), String> {
                 out.display()
             );
             print_stats("corridor", &run.stats);
+        }
+        Cmd::Study { name, sc, out } => {
+            if name != "thesis" {
+                return Err(format!("study = {name}: allowed: thesis"));
+            }
+            let s = load(&sc)?;
+            let t0 = std::time::Instant::now();
+            let report = aerocap::study::thesis::run_thesis_study(&s, &out, &command_line())?;
+            println!(
+                "thesis study written to {} ({:.1} s)",
+                report.display(),
+                t0.elapsed().as_secs_f64()
+            );
         }
         Cmd::Montecarlo {
             sc,

@@ -1,6 +1,8 @@
 //! The one integration-test binary (one link step for the whole suite).
 //! `validation_*`: against a published or independent reference; `regression_*`: pinned.
 
+#[path = "suite/campaigns.rs"]
+mod campaigns;
 #[path = "suite/cli.rs"]
 mod cli;
 #[path = "suite/common.rs"]
@@ -11,8 +13,6 @@ mod inputs;
 mod lanes;
 #[path = "suite/predguid_parts.rs"]
 mod predguid_parts;
-#[path = "suite/campaigns.rs"]
-mod campaigns;
 #[path = "suite/regression.rs"]
 mod regression;
 #[path = "suite/validation_budget.rs"]

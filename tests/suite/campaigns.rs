@@ -32,13 +32,26 @@ fn opts(out: &Path, cases: u64, shard: Shard) -> McOptions {
 /// so equal text = equal bits.
 fn rows(path: &Path) -> Vec<(u64, String)> {
     let f = std::fs::File::open(path).unwrap();
-    let r = ParquetRecordBatchReaderBuilder::try_new(f).unwrap().build().unwrap();
+    let r = ParquetRecordBatchReaderBuilder::try_new(f)
+        .unwrap()
+        .build()
+        .unwrap();
     let batches: Vec<RecordBatch> = r.map(|b| b.unwrap()).collect();
     let mut out = vec![];
     for b in &batches {
-        let ids = b.column_by_name("case_id").unwrap().as_any().downcast_ref::<arrow::array::UInt64Array>().unwrap().clone();
+        let ids = b
+            .column_by_name("case_id")
+            .unwrap()
+            .as_any()
+            .downcast_ref::<arrow::array::UInt64Array>()
+            .unwrap()
+            .clone();
         for i in 0..b.num_rows() {
-            let cells: Vec<String> = b.columns().iter().map(|c| format!("{:?}", c.slice(i, 1))).collect();
+            let cells: Vec<String> = b
+                .columns()
+                .iter()
+                .map(|c| format!("{:?}", c.slice(i, 1)))
+                .collect();
             out.push((ids.value(i), cells.join("|")));
         }
     }
@@ -54,7 +67,10 @@ fn validation_montecarlo_shards_resume_threads_compose() {
     assert!(r.complete && r.cases_run == n);
     let reference = rows(&whole.join("cases.parquet"));
     assert_eq!(reference.len(), n as usize);
-    assert!(reference.windows(2).all(|w| w[0].0 < w[1].0), "rows in case_id order");
+    assert!(
+        reference.windows(2).all(|w| w[0].0 < w[1].0),
+        "rows in case_id order"
+    );
 
     // Union of 3 strided shards = the whole run, bit for bit.
     let mut union = vec![];
@@ -67,7 +83,10 @@ fn validation_montecarlo_shards_resume_threads_compose() {
         let _ = std::fs::remove_dir_all(&d);
     }
     union.sort_by_key(|r| r.0);
-    assert!(union == reference, "shard union differs from the single run");
+    assert!(
+        union == reference,
+        "shard union differs from the single run"
+    );
 
     // Killed after 2 parts, then resumed: identical, and the finished parts are not recomputed.
     let d = tmpdir("mc-resume");
@@ -80,20 +99,28 @@ fn validation_montecarlo_shards_resume_threads_compose() {
     let second = montecarlo::run(&s, &o).unwrap();
     assert_eq!(second.cases_resumed, 74, "2 parts of 37 reused");
     assert_eq!(second.cases_run, n - 74);
-    assert!(rows(&d.join("cases.parquet")) == reference, "resumed run differs");
+    assert!(
+        rows(&d.join("cases.parquet")) == reference,
+        "resumed run differs"
+    );
     let _ = std::fs::remove_dir_all(&d);
 
     // One thread instead of all.
     let d = tmpdir("mc-1thread");
     let one = scenario(&["sim.threads=1"]);
     montecarlo::run(&one, &opts(&d, n, Shard { index: 0, count: 1 })).unwrap();
-    let a: Vec<String> = rows(&d.join("cases.parquet")).into_iter().map(|r| r.1).collect();
+    let a: Vec<String> = rows(&d.join("cases.parquet"))
+        .into_iter()
+        .map(|r| r.1)
+        .collect();
     let b: Vec<String> = reference.iter().map(|r| r.1.clone()).collect();
     assert!(a == b, "thread count changed results");
     let _ = std::fs::remove_dir_all(&d);
 
     // summary.json agrees with the rows.
-    let sj: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(whole.join("summary.json")).unwrap()).unwrap();
+    let sj: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(whole.join("summary.json")).unwrap())
+            .unwrap();
     assert_eq!(sj["cases"], n);
     let _ = std::fs::remove_dir_all(&whole);
 }
@@ -116,7 +143,11 @@ fn validation_zero_dispersions_reproduce_the_nominal_case() {
     for id in [0, 7, 123_456] {
         let (spec, _) = draw_case(&s, &cfg, 9, id, false);
         let out = aerocap::engine::run_batch(&cfg, &[spec]);
-        assert_eq!(crate::lanes::bits(&out[0].summary), crate::lanes::bits(&nominal), "case {id}");
+        assert_eq!(
+            crate::lanes::bits(&out[0].summary),
+            crate::lanes::bits(&nominal),
+            "case {id}"
+        );
     }
 }
 
@@ -135,7 +166,9 @@ fn validation_dispersion_draws_match_their_distributions() {
     ]);
     let cfg = config(&s);
     let n = 100_000;
-    let draws: Vec<_> = (0..n).map(|id| draw_case(&s, &cfg, 2024, id, false).1).collect();
+    let draws: Vec<_> = (0..n)
+        .map(|id| draw_case(&s, &cfg, 2024, id, false).1)
+        .collect();
     let check = |name: &str, xs: Vec<f64>, mean: f64, sd: f64| {
         let m = xs.iter().sum::<f64>() / n as f64;
         let v = xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n as f64 - 1.0);
@@ -143,14 +176,41 @@ fn validation_dispersion_draws_match_their_distributions() {
         // Normal-theory SE of the SD; uniform and truncated normal have lower kurtosis, so
         // their true SE is smaller still.
         let se_sd = sd / (2.0 * (n as f64 - 1.0)).sqrt();
-        println!("{name}: mean {m:.6} (expect {mean}), sd {:.6} (expect {sd:.6})", v.sqrt());
+        println!(
+            "{name}: mean {m:.6} (expect {mean}), sd {:.6} (expect {sd:.6})",
+            v.sqrt()
+        );
         assert!((m - mean).abs() < 4.0 * se_mean, "{name} mean {m}");
-        assert!((v.sqrt() - sd).abs() < 4.0 * se_sd, "{name} sd {}", v.sqrt());
+        assert!(
+            (v.sqrt() - sd).abs() < 4.0 * se_sd,
+            "{name} sd {}",
+            v.sqrt()
+        );
     };
-    check("entry speed", draws.iter().map(|d| d.entry_speed_km_s).collect(), 6.0, 0.01);
-    check("flight-path angle", draws.iter().map(|d| d.flight_path_angle_deg).collect(), -15.0, 0.2 * 0.986_58);
-    assert!(draws.iter().all(|d| (d.flight_path_angle_deg + 15.0).abs() <= 0.6 + 1e-12), "truncated at 3 sigma");
-    check("density bias", draws.iter().map(|d| d.density_bias).collect(), 1.0, 0.3 / 3f64.sqrt());
+    check(
+        "entry speed",
+        draws.iter().map(|d| d.entry_speed_km_s).collect(),
+        6.0,
+        0.01,
+    );
+    check(
+        "flight-path angle",
+        draws.iter().map(|d| d.flight_path_angle_deg).collect(),
+        -15.0,
+        0.2 * 0.986_58,
+    );
+    assert!(
+        draws
+            .iter()
+            .all(|d| (d.flight_path_angle_deg + 15.0).abs() <= 0.6 + 1e-12),
+        "truncated at 3 sigma"
+    );
+    check(
+        "density bias",
+        draws.iter().map(|d| d.density_bias).collect(),
+        1.0,
+        0.3 / 3f64.sqrt(),
+    );
     assert!(draws.iter().all(|d| (d.density_bias - 1.0).abs() <= 0.3));
 }
 
@@ -160,30 +220,54 @@ fn validation_corridor_maps_have_the_thesis_shape() {
     // target miss at the shallow end; the baseline matches at 6 km/s around -15 deg.
     let speeds = [5.0, 6.0, 7.0];
     let fpas: Vec<f64> = (0..=50).map(|i| -30.0 + 0.5 * i as f64).collect();
-    for (ld, beta) in [(1.5, 1025.0), (1.0, 1025.0), (2.0, 1025.0), (1.5, 683.33), (1.5, 1366.67)] {
-        let s = scenario(&[&format!("vehicle.lift_to_drag={ld}"), &format!("vehicle.ballistic_coefficient_kg_m2={beta}")]);
+    for (ld, beta) in [
+        (1.5, 1025.0),
+        (1.0, 1025.0),
+        (2.0, 1025.0),
+        (1.5, 683.33),
+        (1.5, 1366.67),
+    ] {
+        let s = scenario(&[
+            &format!("vehicle.lift_to_drag={ld}"),
+            &format!("vehicle.ballistic_coefficient_kg_m2={beta}"),
+        ]);
         let r = aerocap::campaign::jobs::corridor(&s, &speeds, &fpas, 0.01).unwrap();
         for (k, v) in speeds.iter().enumerate() {
             let row = &r.summaries[k * fpas.len()..(k + 1) * fpas.len()];
             let steep = row[0].outcome;
             let shallow = row[fpas.len() - 1].outcome;
             assert!(
-                matches!(steep, aerocap::engine::Outcome::Crash | aerocap::engine::Outcome::StructureFailure),
+                matches!(
+                    steep,
+                    aerocap::engine::Outcome::Crash | aerocap::engine::Outcome::StructureFailure
+                ),
                 "L/D {ld} beta {beta} {v} km/s: steep end {steep:?}"
             );
-            assert_eq!(shallow, aerocap::engine::Outcome::TargetMiss, "L/D {ld} beta {beta} {v} km/s: shallow end");
+            assert_eq!(
+                shallow,
+                aerocap::engine::Outcome::TargetMiss,
+                "L/D {ld} beta {beta} {v} km/s: shallow end"
+            );
         }
         if (ld, beta) == (1.5, 1025.0) {
             let mid = &r.summaries[fpas.len()..2 * fpas.len()];
             for g in [-16.0, -15.5, -15.0, -14.5, -14.0] {
                 let i = fpas.iter().position(|&x| x == g).unwrap();
-                assert_eq!(mid[i].outcome, aerocap::engine::Outcome::TargetMatch, "6 km/s, {g} deg");
+                assert_eq!(
+                    mid[i].outcome,
+                    aerocap::engine::Outcome::TargetMatch,
+                    "6 km/s, {g} deg"
+                );
             }
             let band = r.capturable.iter().find(|b| b.speed_km_s == 6.0).unwrap();
             assert!(band.fpa_steep_deg.unwrap() <= -15.0 && band.fpa_shallow_deg.unwrap() >= -15.0);
             // The theoretical corridor contains the guided one.
             let t = r.theoretical.iter().find(|t| t.speed_km_s == 6.0).unwrap();
-            assert!(t.fpa_undershoot_deg.unwrap() < band.fpa_steep_deg.unwrap() && t.fpa_overshoot_deg.unwrap() > band.fpa_shallow_deg.unwrap(), "{t:?} vs {band:?}");
+            assert!(
+                t.fpa_undershoot_deg.unwrap() < band.fpa_steep_deg.unwrap()
+                    && t.fpa_overshoot_deg.unwrap() > band.fpa_shallow_deg.unwrap(),
+                "{t:?} vs {band:?}"
+            );
         }
     }
 }

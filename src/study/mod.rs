@@ -1,0 +1,3 @@
+//! Studies: whole analyses as one command.
+
+pub mod thesis;
