@@ -66,7 +66,7 @@ enum Cmd {
         #[arg(long, default_value = "5:7:0.25")]
         speeds: String,
         /// Entry flight-path angles, start:stop:step, deg (thesis 3.4: -30:-5:0.5).
-        #[arg(long, default_value = "-30:-5:0.5")]
+        #[arg(long, default_value = "-30:-5:0.5", allow_hyphen_values = true)]
         fpas: String,
         #[arg(long)]
         out: PathBuf,

@@ -121,7 +121,16 @@ pub fn write_parquet_atomic(
         path: p.clone(),
         message,
     })?;
-    let schema = batch.schema();
+    // The same key-value pairs go into the Arrow schema, so that Arrow readers
+    // (`pyarrow.parquet.read_table(...).schema.metadata`) see them as well.
+    let map: std::collections::HashMap<String, String> = metadata.iter().cloned().collect();
+    let schema = Arc::new(batch.schema().as_ref().clone().with_metadata(map));
+    let batch = batch
+        .with_schema(schema.clone())
+        .map_err(|e| OutputError::Parquet {
+            path: p.clone(),
+            message: e.to_string(),
+        })?;
     let props = writer_properties(metadata);
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(io)?;
