@@ -101,16 +101,6 @@ pub struct McReport {
     pub complete: bool,
 }
 
-fn git_commit() -> Option<String> {
-    let o = std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .output()
-        .ok()?;
-    o.status
-        .success()
-        .then(|| String::from_utf8_lossy(&o.stdout).trim().to_string())
-}
-
 fn metadata(s: &Scenario, o: &McOptions) -> Vec<(String, String)> {
     let mut md = standard_metadata(&s.to_toml(), &o.command_line);
     md.push(("aerocap.seed".into(), o.seed.to_string()));
@@ -119,9 +109,6 @@ fn metadata(s: &Scenario, o: &McOptions) -> Vec<(String, String)> {
         "aerocap.shard".into(),
         format!("{}/{}", o.shard.index, o.shard.count),
     ));
-    if let Some(c) = git_commit() {
-        md.push(("aerocap.git_commit".into(), c));
-    }
     md
 }
 

@@ -10,11 +10,27 @@ pub use parquet_file::{
 pub use summary_text::render_summary;
 pub use trajectory::{trajectory_columns, write_trajectory};
 
+/// The git commit of the working directory, when it is a checkout and git is installed.
+pub fn git_commit() -> Option<String> {
+    let o = std::process::Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .stderr(std::process::Stdio::null())
+        .output()
+        .ok()?;
+    o.status
+        .success()
+        .then(|| String::from_utf8_lossy(&o.stdout).trim().to_string())
+}
+
 /// Key-value metadata every aerocap Parquet file carries.
 pub fn standard_metadata(scenario_toml: &str, command_line: &str) -> Vec<(String, String)> {
-    vec![
+    let mut md = vec![
         ("aerocap.version".into(), env!("CARGO_PKG_VERSION").into()),
         ("aerocap.scenario_toml".into(), scenario_toml.into()),
         ("aerocap.command_line".into(), command_line.into()),
-    ]
+    ];
+    if let Some(c) = git_commit() {
+        md.push(("aerocap.git_commit".into(), c));
+    }
+    md
 }
