@@ -388,6 +388,10 @@ fn write_json_atomic(path: &Path, v: &impl Serialize) -> Result<(), String> {
     std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// Plot sizes: vertices of the CDF, points of the scatter.
+const PLOT_CDF_POINTS: usize = 2000;
+const PLOT_SCATTER_POINTS: usize = 20_000;
+
 /// Delta-V CDF, apoapsis histogram, entry angle vs apoapsis scatter coloured by outcome.
 fn plots(dir: &Path, c: &Columns, s: &Scenario) -> Result<(), String> {
     use crate::plots::{line_plot, scatter_plot, Series};
@@ -400,9 +404,12 @@ fn plots(dir: &Path, c: &Columns, s: &Scenario) -> Result<(), String> {
         .collect();
     dv.sort_by(f64::total_cmp);
     let n = dv.len().max(1) as f64;
+    // At most ~2,000 vertices (every k-th order statistic, the last kept) keep the SVG small.
+    let k = (dv.len() / PLOT_CDF_POINTS).max(1);
     let cdf: Vec<(f64, f64)> = dv
         .iter()
         .enumerate()
+        .filter(|(i, _)| i % k == 0 || *i + 1 == dv.len())
         .map(|(i, &d)| (d, (i + 1) as f64 / n))
         .collect();
     line_plot(
@@ -454,7 +461,9 @@ fn plots(dir: &Path, c: &Columns, s: &Scenario) -> Result<(), String> {
         }],
     )?;
     let mut by: std::collections::BTreeMap<&str, Vec<(f64, f64)>> = Default::default();
-    for i in 0..c.outcome.len() {
+    // Every k-th case (by case order) so that large campaigns keep a readable, small figure.
+    let stride = (c.outcome.len() / PLOT_SCATTER_POINTS).max(1);
+    for i in (0..c.outcome.len()).step_by(stride) {
         if let Some(a) = c.apoapsis_altitude_km[i] {
             if a.is_finite() && a < hi * 4.0 {
                 by.entry(c.outcome[i].as_str())
