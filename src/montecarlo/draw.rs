@@ -42,7 +42,7 @@ pub fn draw_case(
     let mut rng = CaseRng::new(seed, case_id, STREAM_INPUTS);
     let p = d.parameters();
     let mut x = [0.0; 8];
-    for (i, (_, dist)) in p.iter().enumerate() {
+    for (i, (_, _, dist)) in p.iter().enumerate() {
         x[i] = sample(&mut rng, *dist, d.truncation_sigmas);
     }
     let mut c = s.clone();

@@ -79,8 +79,8 @@ pub struct Dist {
 }
 
 impl DispersionsCfg {
-    /// (name, distribution) for every dispersed parameter, in draw order.
-    pub fn parameters(&self) -> [(&'static str, Dist); 8] {
+    /// (name, unit suffix of its keys, distribution) for every dispersed parameter, in draw order.
+    pub fn parameters(&self) -> [(&'static str, &'static str, Dist); 8] {
         let d = |kind, sigma, half_width| Dist {
             kind,
             sigma,
@@ -89,6 +89,7 @@ impl DispersionsCfg {
         [
             (
                 "entry_speed",
+                "_km_s",
                 d(
                     self.entry_speed_distribution,
                     self.entry_speed_sigma_km_s,
@@ -97,6 +98,7 @@ impl DispersionsCfg {
             ),
             (
                 "flight_path_angle",
+                "_deg",
                 d(
                     self.flight_path_angle_distribution,
                     self.flight_path_angle_sigma_deg,
@@ -105,6 +107,7 @@ impl DispersionsCfg {
             ),
             (
                 "heading",
+                "_deg",
                 d(
                     self.heading_distribution,
                     self.heading_sigma_deg,
@@ -113,6 +116,7 @@ impl DispersionsCfg {
             ),
             (
                 "latitude",
+                "_deg",
                 d(
                     self.latitude_distribution,
                     self.latitude_sigma_deg,
@@ -121,6 +125,7 @@ impl DispersionsCfg {
             ),
             (
                 "density_bias",
+                "",
                 d(
                     self.density_bias_distribution,
                     self.density_bias_sigma,
@@ -129,6 +134,7 @@ impl DispersionsCfg {
             ),
             (
                 "lift_to_drag_scale",
+                "",
                 d(
                     self.lift_to_drag_scale_distribution,
                     self.lift_to_drag_scale_sigma,
@@ -137,6 +143,7 @@ impl DispersionsCfg {
             ),
             (
                 "ballistic_coefficient_scale",
+                "",
                 d(
                     self.ballistic_coefficient_scale_distribution,
                     self.ballistic_coefficient_scale_sigma,
@@ -145,6 +152,7 @@ impl DispersionsCfg {
             ),
             (
                 "nose_radius",
+                "_m",
                 d(
                     self.nose_radius_distribution,
                     self.nose_radius_sigma_m,

@@ -462,9 +462,9 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
         false,
         "",
     )?;
-    for (name, dist) in d.parameters() {
+    for (name, unit, dist) in d.parameters() {
         Check::range(
-            &format!("dispersions.{name} sigma"),
+            &format!("dispersions.{name}_sigma{unit}"),
             dist.sigma,
             0.0,
             1e3,
@@ -473,7 +473,7 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
             "(>= 0)",
         )?;
         Check::range(
-            &format!("dispersions.{name} half width"),
+            &format!("dispersions.{name}_half_width{unit}"),
             dist.half_width,
             0.0,
             1e3,
@@ -483,9 +483,9 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
         )?;
     }
     for (name, dist) in [
-        ("density_bias", d.parameters()[4].1),
-        ("lift_to_drag_scale", d.parameters()[5].1),
-        ("ballistic_coefficient_scale", d.parameters()[6].1),
+        ("density_bias", d.parameters()[4].2),
+        ("lift_to_drag_scale", d.parameters()[5].2),
+        ("ballistic_coefficient_scale", d.parameters()[6].2),
     ] {
         // A multiplicative factor 1 + draw must stay positive.
         Check::range(

@@ -158,3 +158,28 @@ fn validation_range_errors_name_the_value() {
         "vehicle.mass_kg = -5: allowed range (0, inf) kg"
     );
 }
+
+#[test]
+fn validation_bad_dispersions_are_named() {
+    for (set, field) in [
+        (
+            "dispersions.heading_sigma_deg=-1",
+            "dispersions.heading_sigma_deg",
+        ),
+        (
+            "dispersions.density_bias_half_width=1.5",
+            "dispersions.density_bias_half_width",
+        ),
+        (
+            "dispersions.entry_speed_distribution=gamma",
+            "dispersions.entry_speed_distribution",
+        ),
+        (
+            "dispersions.density_gm_correlation_length_km=0",
+            "dispersions.density_gm_correlation_length_km",
+        ),
+    ] {
+        let e = err(None, &[set]);
+        assert_eq!(e.field(), field, "{set}: {e}");
+    }
+}
