@@ -149,18 +149,7 @@ impl<A: DensityModel> Dynamics<'_, A> {
         let radius = r2.sqrt();
         let inv_r = f64x4::ONE / radius;
         let g = gravity::acceleration(&self.planet, s.r, inv_r);
-        let v_rel = self.relative_velocity(s);
-        let (speed, d) = self.air(p, radius, v_rel);
-        let inv_v = f64x4::ONE / speed.max(f64x4::splat(1e-300));
-        let a = aero::acceleration(
-            s.r,
-            v_rel,
-            inv_v,
-            d.drag_accel_m_s2,
-            p.lift_to_drag,
-            p.cos_bank,
-            p.sin_bank,
-        );
+        let (a, d) = self.aero_at(s, p, radius);
         (
             Derivative {
                 r: s.v,
@@ -174,22 +163,24 @@ impl<A: DensityModel> Dynamics<'_, A> {
     /// The aerodynamic acceleration alone (what an accelerometer senses), km/s^2.
     #[inline(always)]
     pub fn aero_acceleration(&self, s: &State, p: &LaneParams) -> (V3, Diagnostics) {
-        let radius = s.r.norm2().sqrt();
+        self.aero_at(s, p, s.r.norm2().sqrt())
+    }
+
+    #[inline(always)]
+    fn aero_at(&self, s: &State, p: &LaneParams, radius: f64x4) -> (V3, Diagnostics) {
         let v_rel = self.relative_velocity(s);
         let (speed, d) = self.air(p, radius, v_rel);
         let inv_v = f64x4::ONE / speed.max(f64x4::splat(1e-300));
-        (
-            aero::acceleration(
-                s.r,
-                v_rel,
-                inv_v,
-                d.drag_accel_m_s2,
-                p.lift_to_drag,
-                p.cos_bank,
-                p.sin_bank,
-            ),
-            d,
-        )
+        let a = aero::acceleration(
+            s.r,
+            v_rel,
+            inv_v,
+            d.drag_accel_m_s2,
+            p.lift_to_drag,
+            p.cos_bank,
+            p.sin_bank,
+        );
+        (a, d)
     }
 
     /// Flight quantities (no derivative), same arithmetic as [`Self::derivative`].

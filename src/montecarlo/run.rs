@@ -312,16 +312,7 @@ pub fn run(s: &Scenario, o: &McOptions) -> Result<McReport, String> {
                 if let Some(b) = &bar {
                     b.abandon();
                 }
-                let wall = start.elapsed().as_secs_f64();
-                return Ok(McReport {
-                    stats: None,
-                    cases_in_shard: ids.len() as u64,
-                    cases_run: run_n,
-                    cases_resumed: resumed_n,
-                    wall_s: wall,
-                    cases_per_s: run_n as f64 / wall,
-                    complete: false,
-                });
+                return Ok(McReport::new(None, ids.len(), run_n, resumed_n, start));
             }
             let (specs, drawn): (Vec<_>, Vec<_>) = chunk
                 .iter()
@@ -369,16 +360,34 @@ pub fn run(s: &Scenario, o: &McOptions) -> Result<McReport, String> {
     write_json_atomic(&o.out.join("summary.json"), &stats)?;
     plots(&o.out, &cols, s)?;
     let _ = std::fs::remove_dir_all(&parts_dir);
-    let wall = start.elapsed().as_secs_f64();
-    Ok(McReport {
-        stats: Some(stats),
-        cases_in_shard: ids.len() as u64,
-        cases_run: run_n,
-        cases_resumed: resumed_n,
-        wall_s: wall,
-        cases_per_s: run_n as f64 / wall,
-        complete: true,
-    })
+    Ok(McReport::new(
+        Some(stats),
+        ids.len(),
+        run_n,
+        resumed_n,
+        start,
+    ))
+}
+
+impl McReport {
+    fn new(
+        stats: Option<McStats>,
+        in_shard: usize,
+        run: u64,
+        resumed: u64,
+        start: Instant,
+    ) -> McReport {
+        let wall = start.elapsed().as_secs_f64();
+        McReport {
+            complete: stats.is_some(),
+            stats,
+            cases_in_shard: in_shard as u64,
+            cases_run: run,
+            cases_resumed: resumed,
+            wall_s: wall,
+            cases_per_s: run as f64 / wall,
+        }
+    }
 }
 
 fn write_json_atomic(path: &Path, v: &impl Serialize) -> Result<(), String> {
