@@ -171,10 +171,33 @@ fn read_batches(path: &Path) -> Result<Vec<RecordBatch>, String> {
         .map_err(|e| format!("{}: {e}", path.display()))
 }
 
-fn num_rows(path: &Path) -> Option<i64> {
-    let f = std::fs::File::open(path).ok()?;
-    let b = ParquetRecordBatchReaderBuilder::try_new(f).ok()?;
-    Some(b.metadata().file_metadata().num_rows())
+/// A finished part from the same campaign: `Ok(Some(rows))`; absent: `Ok(None)`; a part of
+/// another campaign (seed, case count, shard or scenario differ): an error, never reused.
+fn finished_part(path: &Path, md: &[(String, String)]) -> Result<Option<i64>, String> {
+    let Ok(f) = std::fs::File::open(path) else {
+        return Ok(None);
+    };
+    let Ok(b) = ParquetRecordBatchReaderBuilder::try_new(f) else {
+        return Ok(None);
+    };
+    let fm = b.metadata().file_metadata();
+    let kv = fm.key_value_metadata().cloned().unwrap_or_default();
+    for key in [
+        "aerocap.seed",
+        "aerocap.cases",
+        "aerocap.shard",
+        "aerocap.scenario_toml",
+    ] {
+        let want = md.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+        let have = kv
+            .iter()
+            .find(|e| e.key == key)
+            .and_then(|e| e.value.as_deref());
+        if want != have {
+            return Err(format!("--resume: {} belongs to another campaign ({key} differs); run without --resume to start over", path.display()));
+        }
+    }
+    Ok(Some(fm.num_rows()))
 }
 
 /// Collect what the statistics need from a cases batch.
@@ -301,7 +324,7 @@ pub fn run(s: &Scenario, o: &McOptions) -> Result<McReport, String> {
     if !complete_run {
         for (k, chunk) in chunks.iter().enumerate() {
             let path = part_path(&parts_dir, k);
-            if o.resume && num_rows(&path) == Some(chunk.len() as i64) {
+            if o.resume && finished_part(&path, &md)? == Some(chunk.len() as i64) {
                 resumed_n += chunk.len() as u64;
                 if let Some(b) = &bar {
                     b.inc(chunk.len() as u64);
