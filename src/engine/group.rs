@@ -337,7 +337,7 @@ pub(crate) fn run_chunk(
     loop {
         // Refill free lanes; a newly loaded lane records its entry sample.
         let mut loaded = false;
-        let can_load = group_step % align == 0;
+        let can_load = group_step.is_multiple_of(align);
         for (lane, slot) in slots.iter_mut().enumerate().take(k) {
             if slot.is_none() && next < cases.len() && can_load {
                 let c = &cases[next];

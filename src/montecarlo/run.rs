@@ -69,7 +69,7 @@ impl HistorySelection {
         match self {
             HistorySelection::None => false,
             HistorySelection::First(n) => id < n,
-            HistorySelection::Every(k) => id % k == 0,
+            HistorySelection::Every(k) => id.is_multiple_of(k),
         }
     }
 }

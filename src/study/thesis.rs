@@ -145,7 +145,7 @@ pub fn run_thesis_study(
     let plots_ma: [(&str, &str, &str, RowFn, &str); 11] = [
         ("ma_altitude", "Altitude", "altitude [km]", |r| r.altitude_km, "Altitude vs time (figure 4.7): dip, cruise on 34 km, climb out after the phase change."),
         ("ma_altitude_zoom", "Altitude below 60 km", "altitude [km]", |r| r.altitude_km.min(60.0), "Magnified (figure 4.8): the energy-management loop settles on the 34 km cruise."),
-        ("ma_bank", "Commanded bank", "bank [deg]", |r| r.commanded_bank_deg, "Commanded bank (figure 4.9): 90 deg until guidance, lift up through the pull-up, reversals, then near the 15 deg minimum in targeting, as the thesis describes."),
+        ("ma_bank", "Commanded bank", "bank [deg]", |r| r.commanded_bank_deg, "Commanded bank (figure 4.9): 90 deg until guidance, lift up (the 15 deg limit) through the pull-up, reversals in the cruise, then one steady targeting bank (about 40 deg here; the thesis's pass sat at its 15 deg minimum, having switched later)."),
         ("ma_lateral", "Lateral velocity", "lateral speed [km/s]", |r| r.lateral_speed_km_s, "Lateral velocity (figure 4.10): bounded by the reversals within the corridor of 0.1 x inertial speed."),
         ("ma_speed", "Inertial velocity", "inertial speed [km/s]", |r| r.speed_inertial_km_s, "Inertial speed (figure 4.11): a slight rise in the thin upper atmosphere, the steep pull-up deceleration, the slower cruise slope."),
         ("ma_energy", "Specific energy", "energy [MJ/kg]", |r| r.specific_energy_mj_kg, "Two-body energy (figure 4.12): positive (hyperbolic) at entry, negative (captured) after the pass."),

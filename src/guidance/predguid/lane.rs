@@ -164,7 +164,7 @@ impl LaneGuidance {
                     sensed.drag_km_s2,
                     self.lift_to_drag,
                 );
-                if pass % p.phase_check_every_passes == 0 {
+                if pass.is_multiple_of(p.phase_check_every_passes) {
                     self.pending = Pending::PhaseCheck;
                     return Request::Predict {
                         bank_rad: self.bank_sign * p.phase_check_bank_rad,
@@ -172,7 +172,9 @@ impl LaneGuidance {
                 }
                 Request::Done
             }
-            Phase::Targeting if pass % p.desired_every_passes == 0 => self.start_targeting(p, nav),
+            Phase::Targeting if pass.is_multiple_of(p.desired_every_passes) => {
+                self.start_targeting(p, nav)
+            }
             _ => Request::Done,
         }
     }

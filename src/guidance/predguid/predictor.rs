@@ -68,7 +68,7 @@ pub fn predict<A: DensityModel>(
         let trapped = active & energy.simd_lt(e_floor);
         let done = exited | crashed | trapped;
         y = State::select(active, &y1, &y);
-        active = active & !done;
+        active &= !done;
         if t >= max_time_s {
             break; // what is still active counts as captured (apo stays -inf)
         }
