@@ -1,7 +1,8 @@
 //! Throughput benches (criterion). Figures: derivative evaluations and RK4 steps per second
 //! (4 lanes per call), and open-loop entry-to-exit trajectories per second for a batch at
 //! 4 and at 1 active lanes per group; PredGuid: one prediction, one targeting cycle (4 lanes),
-//! and a 1,000-case closed-loop batch. Run: `cargo bench --bench engine`.
+//! and a 1,000-case closed-loop batch; closed-loop trajectories per second per law (PredGuid,
+//! FNPAG) at 4 and 1 lanes per group with a 15 deg/s actuator. Run: `cargo bench --bench engine`.
 
 use aerocap::engine::{run_batch, RunConfig};
 use aerocap::kernels::{f64x4, rk4, Dynamics, LaneParams, State, V3};
@@ -58,6 +59,14 @@ fn batch(c: &mut Criterion) {
     s.guidance.mode = aerocap::scenario::MODE_CONSTANT_BANK.into();
     let cfg = RunConfig::from_scenario(&s).unwrap();
     batch_bench(c, "open_loop_batch", &s, &cfg, 2000);
+    // Closed loop per law with the 15 deg/s actuator of the acceptance runs.
+    for law in ["predguid", "fnpag"] {
+        let (mut s, _) = setup();
+        s.guidance.mode = law.into();
+        s.vehicle.max_bank_rate_deg_s = 15.0;
+        let cfg = RunConfig::from_scenario(&s).unwrap();
+        batch_bench(c, &format!("closed_loop_{law}"), &s, &cfg, 200);
+    }
 }
 
 /// `n` cases around the scenario entry, at 4 and at 1 active lanes per group.

@@ -9,6 +9,8 @@ mod campaigns;
 mod cli;
 #[path = "suite/common.rs"]
 mod common;
+#[path = "suite/fnpag_modes.rs"]
+mod fnpag_modes;
 #[path = "suite/inputs.rs"]
 mod inputs;
 #[path = "suite/lanes.rs"]

@@ -61,7 +61,7 @@ pub fn render_summary(s: &Summary) -> String {
     if s.guidance_predictions > 0 {
         let _ = writeln!(
             o,
-            "PredGuid           phase change {}, {} bank reversals, {} predictions, {} predictor steps",
+            "guidance           phase change {}, {} bank reversals, {} predictions, {} predictor steps",
             opt(s.phase_change_time_s, 1, "s"),
             s.bank_reversals,
             s.guidance_predictions,

@@ -2,11 +2,12 @@
 //! - phase 1 flies sigma0 and solves the switching time t_s at which to change to sigma_d:
 //!   mode 1 puts the predicted exit apoapsis on the target (a root in t_s, increasing: lift
 //!   up longer keeps more energy), mode 2 minimises the post-exit periapsis raise + apoapsis
-//!   correction (one parabola step per cycle around the last t_s);
+//!   correction (one parabola step per cycle around the cycle's mode-1 root, probes a few
+//!   tens of km of apoapsis apart);
 //! - once t_s has come, phase 2 flies a constant sigma_d re-solved each cycle on
 //!   [bank_min, bank_max] for the target apoapsis, saturating when there is no root;
-//! - lateral: corridor bank reversals, or reversals from the final inclination predicted by
-//!   the cycle's first prediction.
+//! - lateral: corridor bank reversals, or reversals when the final plane predicted with the
+//!   other sign is a dead band closer to the target plane than with the current one.
 //!
 //! Every prediction flies the two-phase profile through the actuator model, so it carries the
 //! switch (and a reversal) at the vehicle's bank rate.
@@ -50,14 +51,18 @@ enum Pending {
     PassLength,
     /// Mode 1: the root in t_s (absolute time after entry).
     Switch(RootSearch),
-    /// Mode 2: costs at t_s - d, t_s, t_s + d.
+    /// Mode 2: costs at t_s - d, t_s, t_s + d around the cycle's mode-1 root.
     Parabola {
         center: f64,
+        d: f64,
         costs: [f64; 3],
         next: usize,
     },
     /// Phase 2: the root in cos(sigma_d).
     Bank(RootSearch),
+    /// Predictive lateral logic: the command flown with the other sign, before the cycle's
+    /// own predictions.
+    Mirror,
 }
 
 #[derive(Debug, Clone)]
@@ -84,6 +89,9 @@ pub struct FnpagLane {
     commanding: bool,
     first_of_cycle: bool,
     reverse_next: bool,
+    /// Predictive lateral logic: this cycle's predicted final orbit normal flying the other
+    /// sign.
+    mirror_normal: DVec3,
     /// The way the actuator goes round during a reversal.
     via: Via,
     pending: Pending,
@@ -138,6 +146,7 @@ impl FnpagLane {
             commanding: false,
             first_of_cycle: false,
             reverse_next: false,
+            mirror_normal: DVec3::NAN,
             via: Via::Shorter,
             pending: Pending::None,
             p,
@@ -181,15 +190,6 @@ impl FnpagLane {
             return self.request(BankProfile::constant(self.bank_sign * p.sigma0_rad));
         }
         let x_max = self.pass_end_s.max(nav.t_s + p.guidance_period_s);
-        if p.minimum_dv {
-            let center = t_s.clamp(nav.t_s, x_max);
-            self.pending = Pending::Parabola {
-                center,
-                costs: [f64::NAN; 3],
-                next: 0,
-            };
-            return self.switch_profile(nav, center - p.mode2_probe_s);
-        }
         let (rs, step) = RootSearch::new(
             t_s,
             nav.t_s,
@@ -213,9 +213,27 @@ impl FnpagLane {
                 }
                 self.switch_time_s = Some(t);
                 self.pending = Pending::None;
-                Request::Done
+                match self.switch_slope {
+                    Some(slope_km_s) if self.p.minimum_dv => {
+                        self.start_parabola(nav, t, self.p.mode2_probe_km / slope_km_s)
+                    }
+                    _ => Request::Done,
+                }
             }
         }
+    }
+
+    /// Mode 2: probe J at `center` -+ `d` (`d` is the switch-time offset that moves the
+    /// apoapsis by `mode2_probe_km`, from the root's slope: the apoapsis is so sensitive to
+    /// t_s that a fixed probe in seconds lands in a crash or a hyperbola).
+    fn start_parabola(&mut self, nav: &Nav, center: f64, d: f64) -> Request {
+        self.pending = Pending::Parabola {
+            center,
+            d,
+            costs: [f64::NAN; 3],
+            next: 0,
+        };
+        self.switch_profile(nav, center - d)
     }
 
     fn start_phase_two(&mut self) -> Request {
@@ -256,21 +274,81 @@ impl FnpagLane {
         }
     }
 
-    /// Predictive lateral logic: reverse (next pass) when the predicted final orbit plane is
-    /// more than the tolerance off the target plane and the current lift pushes it further.
+    /// A prediction's final orbit normal (NaN when it does not exit).
+    fn predicted_normal(pred: &Prediction) -> DVec3 {
+        if pred.end != PredictedEnd::Exited {
+            return DVec3::NAN;
+        }
+        DVec3::from(pred.orbit_normal)
+    }
+
+    /// The way round for a reversal from the bank flown now: through the side of that bank
+    /// (lift down through 180 deg in phase 2, lift up through 0 in phase 1): with a
+    /// rate-limited actuator the shorter way from a bank near 90 deg can cross to the other
+    /// side of the lift for seconds, and deep in the pull-up that decides the pass.
+    fn reversal_via(&self) -> Via {
+        if self.current_magnitude_rad() > std::f64::consts::FRAC_PI_2 {
+            Via::LiftDown
+        } else {
+            Via::LiftUp
+        }
+    }
+
+    /// The command of this phase flown with the other sign to exit (through the reversal):
+    /// one extra prediction per cycle in predictive lateral mode.
+    fn mirror_request(&self, nav: &Nav) -> Request {
+        let s = -self.bank_sign;
+        let mut profile = match (self.phase, self.switch_time_s) {
+            (Phase::Two, _) => BankProfile::constant(s * self.current_magnitude_rad()),
+            (_, Some(t)) if t.is_finite() => BankProfile::two_phase(
+                s * self.p.sigma0_rad,
+                (t - nav.t_s).max(0.0),
+                s * self.sigma_d_rad,
+            ),
+            _ => BankProfile::constant(s * self.p.sigma0_rad),
+        };
+        // Through lift up: the question is the final plane, and the lift-down way round from
+        // a phase-2 bank near 100 deg at 15 deg/s often predicts no exit at all (the phase-2
+        // re-solve that would follow is not part of the mirror), which left the logic blind
+        // for 160 s of a thesis-vehicle pass and 23 deg off the plane.
+        profile.via = Via::LiftUp;
+        Request::Predict(PredictionRequest {
+            profile,
+            model: self.est.model(),
+        })
+    }
+
+    /// Predictive lateral logic (after Zucchelli & Mooij's predictive lateral guidance):
+    /// with e the final plane error predicted along the way the current lift pushes the
+    /// orbit normal, reverse (next cycle) when the current sign held to exit ends beyond the
+    /// dead band (e_current > tol) and the other sign would not carry it past the target
+    /// plane (e_mirror >= 0). Early in the pass either sign held to exit overshoots by
+    /// degrees, so the second condition waits until one reversal can land between the target
+    /// and the current side: one reversal where a single-prediction threshold reverses every
+    /// cycle, and after it the new sign's error is on the far side of its push, so it holds
+    /// (landing on the dead band's far edge instead makes a limit cycle near exit, where a
+    /// reversal costs a little more than predicted). A reversal must also move the final
+    /// error by a dead band (e_mirror < e_current - tol), or it only costs lift.
     fn predictive_lateral(&mut self, nav: &Nav, pred: &Prediction) {
-        if self.p.lateral_mode != LateralMode::Predictive || pred.end != PredictedEnd::Exited {
+        if self.p.lateral_mode != LateralMode::Predictive {
             return;
         }
-        let n_f = DVec3::from(pred.orbit_normal);
-        let wedge = n_f.dot(self.plane_normal).clamp(-1.0, 1.0).acos();
-        // Lift pushing towards `right` moves the orbit normal along r x right.
+        // Lift towards `right` moves the orbit normal along r x right.
         let right = nav.v_rel.cross(nav.r).normalize_or_zero() * self.bank_sign;
-        let push = nav.r.cross(right);
-        if wedge > self.p.lateral_inclination_tolerance_rad
-            && (n_f - self.plane_normal).dot(push) > 0.0
-        {
+        let push = nav.r.cross(right).normalize_or_zero();
+        let e_current = (Self::predicted_normal(pred) - self.plane_normal).dot(push);
+        let e_mirror = (self.mirror_normal - self.plane_normal).dot(push);
+        let tol = self.p.lateral_inclination_tolerance_rad;
+        if e_current > tol && e_mirror >= 0.0 && e_mirror < e_current - tol {
             self.reverse_next = true;
+        }
+    }
+
+    fn start_cycle(&mut self, nav: &Nav) -> Request {
+        self.first_of_cycle = true;
+        match self.phase {
+            Phase::One => self.start_phase_one(nav),
+            _ => self.start_phase_two(),
         }
     }
 }
@@ -294,7 +372,6 @@ impl LaneGuidance for FnpagLane {
             self.phase = Phase::One;
         }
         self.commanding = true;
-        self.first_of_cycle = true;
         let reverse = match self.p.lateral_mode {
             LateralMode::Corridor => corridor_reversal(
                 nav,
@@ -307,15 +384,7 @@ impl LaneGuidance for FnpagLane {
         if reverse {
             self.bank_sign = -self.bank_sign;
             self.reversals += 1;
-            // Round through the side of the bank flown now (lift down through 180 deg in
-            // phase 2, lift up through 0 in phase 1): with a rate-limited actuator the
-            // shorter way from a bank near 90 deg can cross to the other side of the lift
-            // for seconds, and deep in the pull-up that decides the pass.
-            self.via = if self.current_magnitude_rad() > std::f64::consts::FRAC_PI_2 {
-                Via::LiftDown
-            } else {
-                Via::LiftUp
-            };
+            self.via = self.reversal_via();
         } else if nav.bank_rad * self.bank_sign > 0.0 {
             self.via = Via::Shorter; // the reversal is over
         }
@@ -325,13 +394,18 @@ impl LaneGuidance for FnpagLane {
             self.phase = Phase::Two;
             self.phase_change_time_s = Some(nav.t_s);
         }
-        match self.phase {
-            Phase::One => self.start_phase_one(nav),
-            _ => self.start_phase_two(),
+        if self.p.lateral_mode == LateralMode::Predictive {
+            self.pending = Pending::Mirror;
+            return self.mirror_request(nav);
         }
+        self.start_cycle(nav)
     }
 
     fn on_prediction(&mut self, nav: &Nav, pred: &Prediction) -> Request {
+        if self.pending == Pending::Mirror {
+            self.mirror_normal = Self::predicted_normal(pred);
+            return self.start_cycle(nav);
+        }
         self.predicted_apoapsis_km = pred.apoapsis_altitude_km;
         if std::mem::take(&mut self.first_of_cycle) {
             self.predictive_lateral(nav, pred);
@@ -374,6 +448,7 @@ impl LaneGuidance for FnpagLane {
             }
             Pending::Parabola {
                 center,
+                d,
                 mut costs,
                 next,
             } => {
@@ -381,19 +456,20 @@ impl LaneGuidance for FnpagLane {
                 if next < 2 {
                     self.pending = Pending::Parabola {
                         center,
+                        d,
                         costs,
                         next: next + 1,
                     };
-                    let t = center + p.mode2_probe_s * next as f64;
+                    let t = center + d * next as f64;
                     return self.switch_profile(nav, t);
                 }
                 let t = parabola_step(
                     center,
-                    p.mode2_probe_s,
+                    d,
                     costs[0],
                     costs[1],
                     costs[2],
-                    p.mode2_max_step_s,
+                    p.mode2_max_step_probes * d,
                 );
                 self.switch_time_s = Some(t.max(nav.t_s));
                 Request::Done
@@ -403,7 +479,7 @@ impl LaneGuidance for FnpagLane {
                 self.pending = Pending::Bank(rs);
                 self.step_bank(step)
             }
-            Pending::None => Request::Done,
+            Pending::None | Pending::Mirror => Request::Done,
         }
     }
 

@@ -209,3 +209,24 @@ pub fn parabola_step(x0: f64, d: f64, j_minus: f64, j0: f64, j_plus: f64, max_st
     };
     x0 + step.clamp(-max_step, max_step)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// J = 3 (x - 7.3)^2 + 5: one parabola step from any centre lands on the vertex.
+    #[test]
+    fn parabola_step_finds_the_vertex_of_a_quadratic() {
+        let j = |x: f64| 3.0 * (x - 7.3) * (x - 7.3) + 5.0;
+        for x0 in [6.0, 7.0, 8.5] {
+            let d = 0.25;
+            let x = parabola_step(x0, d, j(x0 - d), j(x0), j(x0 + d), 10.0);
+            assert!((x - 7.3).abs() < 1e-12, "{x0}: {x}");
+        }
+        // Limited to max_step; a concave fit steps downhill by max_step.
+        let x = parabola_step(0.0, 0.25, j(-0.25), j(0.0), j(0.25), 1.0);
+        assert_eq!(x, 1.0);
+        let x = parabola_step(0.0, 1.0, 1.0, 2.0, 0.5, 0.7);
+        assert_eq!(x, 0.7);
+    }
+}
