@@ -23,7 +23,7 @@ use std::time::Instant;
 
 /// Where a campaign's cases come from: case ids 0..total; a shard K/M flies the ids
 /// congruent to K mod M (strided, so every shard sees the same mix of the id range).
-pub trait CaseSource: Sync {
+pub trait CaseSource: Sync + Send {
     /// Cases of the whole campaign.
     fn total(&self) -> u64;
     /// The cases of `ids`, grouped by the run settings they fly with (`cfg`, the scenario's,
@@ -64,7 +64,7 @@ impl PartCases {
 
     /// Fly every group; outputs in part order. A case's result does not depend on the batch
     /// it flies in (lanes are independent), so grouping leaves every bit as it was.
-    fn fly(
+    pub(crate) fn fly(
         self,
         n: usize,
         done: &std::sync::atomic::AtomicU64,
@@ -458,7 +458,7 @@ fn publish(
     n_parts: u64,
     md: &[(String, String)],
 ) -> Result<McStats, CampaignError> {
-    let exp: Box<dyn Fn(u64) -> u64> = Box::new(move |j| shard.id(j));
+    let exp: Box<dyn Fn(u64) -> u64 + Send> = Box::new(move |j| shard.id(j));
     let target = (
         s.target.apoapsis_altitude_km,
         s.target.apoapsis_tolerance_km,

@@ -13,6 +13,7 @@ mod campaign;
 mod compare;
 mod draw;
 mod error;
+mod memory;
 mod merge;
 pub mod publish;
 mod run;
@@ -26,6 +27,7 @@ pub use campaign::{
 pub use compare::{compare, table_markdown, CompareReport, LawResult, Paired};
 pub use draw::{draw_case, Drawn};
 pub use error::CampaignError;
+pub use memory::MemoryCampaign;
 pub use merge::{merge, MergeReport};
 pub use run::{campaign_metadata, identity, run, McOptions};
 pub use stats::{percentile, McStats, Percentiles, Quantiles, StatRow, StatsAccumulator};

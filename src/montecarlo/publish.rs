@@ -59,7 +59,9 @@ pub struct Publisher {
     tmp: PathBuf,
     writer: Option<ArrowWriter<std::fs::File>>,
     metadata: Vec<(String, String)>,
-    expected: Box<dyn Fn(u64) -> u64>,
+    /// Held batches instead of a file (`in_memory`).
+    memory: Option<Vec<RecordBatch>>,
+    expected: Box<dyn Fn(u64) -> u64 + Send>,
     total: u64,
     seen: u64,
     target_apoapsis_km: f64,
@@ -80,7 +82,7 @@ impl Publisher {
         path: &Path,
         metadata: Vec<(String, String)>,
         total: u64,
-        expected: Box<dyn Fn(u64) -> u64>,
+        expected: Box<dyn Fn(u64) -> u64 + Send>,
         target: (f64, f64),
         plain: bool,
     ) -> Publisher {
@@ -90,6 +92,7 @@ impl Publisher {
             tmp: temporary_path(path),
             writer: None,
             metadata,
+            memory: None,
             expected,
             total,
             seen: 0,
@@ -104,6 +107,32 @@ impl Publisher {
                 scatter: BTreeMap::new(),
             }),
         }
+    }
+
+    /// A cases dataset kept as record batches (the Python package): the same checks,
+    /// schema metadata and statistics, no file.
+    pub fn in_memory(
+        metadata: Vec<(String, String)>,
+        total: u64,
+        expected: Box<dyn Fn(u64) -> u64 + Send>,
+        target: (f64, f64),
+    ) -> Publisher {
+        let mut p = Publisher::new(Path::new(""), metadata, total, expected, target, false);
+        p.memory = Some(vec![]);
+        p
+    }
+
+    /// The batches pushed so far (`in_memory`), and the statistics once complete.
+    pub fn finish_in_memory(mut self) -> Result<(Vec<RecordBatch>, McStats), CampaignError> {
+        if self.seen != self.total {
+            return Err(CampaignError::Data(format!(
+                "{} rows for {} cases (ids must be complete)",
+                self.seen, self.total
+            )));
+        }
+        let batches = self.memory.take().unwrap_or_default();
+        let stats = self.stats.take().expect("a cases dataset has statistics");
+        Ok((batches, stats.finish()))
     }
 
     fn schema(&self, b: &RecordBatch) -> SchemaRef {
@@ -124,6 +153,10 @@ impl Publisher {
             .clone()
             .with_schema(schema.clone())
             .map_err(|e| CampaignError::Data(e.to_string()))?;
+        if let Some(m) = self.memory.as_mut() {
+            m.push(b);
+            return Ok(());
+        }
         if self.writer.is_none() {
             let f =
                 std::fs::File::create(&self.tmp).map_err(|e| CampaignError::io(&self.tmp, e))?;

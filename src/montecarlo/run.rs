@@ -50,10 +50,10 @@ impl McOptions {
 }
 
 /// The drawn cases of a seed.
-struct Draws<'a> {
-    s: &'a Scenario,
-    seed: u64,
-    cases: u64,
+pub(crate) struct Draws {
+    pub(crate) s: Scenario,
+    pub(crate) seed: u64,
+    pub(crate) cases: u64,
 }
 
 fn drawn_columns(ids: &[u64], drawn: &[Drawn]) -> Vec<Column> {
@@ -62,7 +62,7 @@ fn drawn_columns(ids: &[u64], drawn: &[Drawn]) -> Vec<Column> {
     crate::schema::columns(crate::schema::DRAWS, &cases)
 }
 
-impl CaseSource for Draws<'_> {
+impl CaseSource for Draws {
     fn total(&self) -> u64 {
         self.cases
     }
@@ -74,7 +74,7 @@ impl CaseSource for Draws<'_> {
     ) -> Result<PartCases, CampaignError> {
         let (specs, drawn): (Vec<_>, Vec<_>) = ids
             .iter()
-            .map(|&id| draw_case(self.s, cfg, self.seed, id, record(id)))
+            .map(|&id| draw_case(&self.s, cfg, self.seed, id, record(id)))
             .unzip();
         Ok(PartCases::single(cfg, specs, drawn_columns(ids, &drawn)))
     }
@@ -122,7 +122,7 @@ pub fn run(s: &Scenario, o: &McOptions) -> Result<CampaignReport, CampaignError>
     }
     crate::scenario::check_nominal(s)?;
     let src = Draws {
-        s,
+        s: s.clone(),
         seed: o.seed,
         cases: o.cases,
     };

@@ -300,15 +300,29 @@ pub fn base_table(s: &Scenario) -> Result<toml::Table, CampaignError> {
         .map_err(|e| CampaignError::Input(format!("scenario: {e}")))
 }
 
-struct TableSource<'a> {
-    table: &'a CaseTable,
+pub(crate) struct TableSource {
+    table: CaseTable,
     base: toml::Table,
     /// Each row's run settings: an index into `configs` (None: the scenario's own).
     row_config: Vec<Option<u32>>,
     configs: Vec<Arc<RunConfig>>,
 }
 
-impl CaseSource for TableSource<'_> {
+impl TableSource {
+    /// The cases of `table` over the scenario `base` (rows checked, run settings grouped).
+    pub(crate) fn new(base: &Scenario, table: CaseTable) -> Result<TableSource, CampaignError> {
+        let bt = base_table(base)?;
+        let (row_config, configs) = row_configs(base, &table, &bt)?;
+        Ok(TableSource {
+            table,
+            base: bt,
+            row_config,
+            configs,
+        })
+    }
+}
+
+impl CaseSource for TableSource {
     fn total(&self) -> u64 {
         self.table.rows as u64
     }
@@ -455,12 +469,12 @@ mod erased {
 
 pub fn run_table(base: &Scenario, o: &TableOptions) -> Result<CampaignReport, CampaignError> {
     let table = CaseTable::read(&o.file)?;
-    let bt = base_table(base)?;
-    let (row_config, configs) = row_configs(base, &table, &bt)?;
+    let rows = table.rows;
+    let src = TableSource::new(base, table)?;
     let identity = Identity {
         kind: "run".into(),
         seed: 0,
-        cases: table.rows as u64,
+        cases: rows as u64,
         shard_index: o.shard.index,
         shard_count: o.shard.count,
         batch_cases: o.batch_cases as u64,
@@ -476,17 +490,11 @@ pub fn run_table(base: &Scenario, o: &TableOptions) -> Result<CampaignReport, Ca
         "aerocap.case_table_sha256".into(),
         identity.input_sha256.clone(),
     ));
-    md.push(("aerocap.cases".into(), table.rows.to_string()));
+    md.push(("aerocap.cases".into(), rows.to_string()));
     md.push((
         "aerocap.shard".into(),
         format!("{}/{}", o.shard.index, o.shard.count),
     ));
-    let src = TableSource {
-        table: &table,
-        base: bt,
-        row_config,
-        configs,
-    };
     let opts = CampaignOptions {
         out: o.out.clone(),
         resume: o.resume,

@@ -29,6 +29,13 @@ impl ScenarioError {
             allowed: allowed.to_string(),
         }
     }
+    /// The offending value as written, where the error has one.
+    pub fn value(&self) -> Option<&str> {
+        match self {
+            ScenarioError::OutOfRange { value, .. } => Some(value),
+            _ => None,
+        }
+    }
     /// The field this error is about (empty for syntax errors).
     pub fn field(&self) -> &str {
         match self {

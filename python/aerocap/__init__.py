@@ -1,0 +1,225 @@
+"""aerocap from Python: the engine's scenarios, single cases, corridors and Monte Carlo
+campaigns, with Arrow tables in and out (no files, no subprocess).
+
+``scenario`` is a TOML file path, a TOML string or a dict (sections of keys, as in the
+TOML); ``overrides`` a dict of ``"section.key"`` -> value, as the CLI's ``--set``. Every
+table is a ``pyarrow.Table`` with the columns and schema metadata of the CLI's Parquet file
+for the same inputs (docs/datasets.md). Bad input raises :class:`ScenarioError`.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
+
+import pyarrow as pa
+
+from . import _native
+from ._native import BUILD_COMMIT, ScenarioError, __version__
+
+__all__ = [
+    "ScenarioError",
+    "scenario",
+    "simulate",
+    "trajectory",
+    "corridor",
+    "montecarlo",
+    "montecarlo_summary",
+    "run_cases",
+    "__version__",
+    "BUILD_COMMIT",
+]
+
+ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any], None]
+
+#: Cases per part: Ctrl-C is honoured between parts (about a second of PredGuid cases).
+BATCH_CASES = 1024
+
+
+def _toml_value(v: Any) -> str:
+    """A Python value as a TOML literal (the right-hand side of ``--set``)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        if isinstance(v, float) and v != v:
+            return "nan"
+        if isinstance(v, float) and v in (float("inf"), float("-inf")):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, Mapping):
+        return "{" + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + "}"
+    raise TypeError(f"cannot write {type(v).__name__} as a TOML value")
+
+
+def _dict_to_toml(d: Mapping[str, Any], prefix: str = "") -> str:
+    lines = []
+    tables = []
+    for k, v in d.items():
+        if isinstance(v, Mapping):
+            tables.append((k, v))
+        else:
+            lines.append(f"{k} = {_toml_value(v)}")
+    out = "\n".join(lines) + ("\n" if lines else "")
+    for k, v in tables:
+        name = f"{prefix}{k}"
+        out += f"\n[{name}]\n" + _dict_to_toml(v, name + ".")
+    return out
+
+
+def _scenario_text(scenario: ScenarioLike) -> Optional[str]:
+    if scenario is None:
+        return None
+    if isinstance(scenario, Mapping):
+        return _dict_to_toml(scenario)
+    if isinstance(scenario, os.PathLike) or (
+        isinstance(scenario, str) and "\n" not in scenario and os.path.isfile(scenario)
+    ):
+        with open(scenario, encoding="utf-8") as f:
+            return f.read()
+    if isinstance(scenario, str):
+        return scenario
+    raise TypeError("scenario: a TOML path, a TOML string or a dict")
+
+
+def _sets(overrides: Optional[Mapping[str, Any]]) -> list:
+    return [f"{k}={_toml_value(v)}" for k, v in (overrides or {}).items()]
+
+
+def _range(name: str, r: Any) -> str:
+    if isinstance(r, str):
+        return r
+    if not isinstance(r, (tuple, list)) or len(r) != 3:
+        err = ScenarioError(f"{name} = {r!r}: allowed (start, stop, step)")
+        err.field, err.value = name, repr(r)
+        raise err
+    return ":".join(repr(float(x)) for x in r)
+
+
+def _command(name: str, **kw: Any) -> str:
+    args = ", ".join(f"{k}={v!r}" for k, v in kw.items() if v is not None)
+    return f"python: aerocap.{name}({args})"
+
+
+def scenario(scenario: ScenarioLike = None, overrides: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
+    """The effective scenario (embedded defaults <- ``scenario`` <- ``overrides``) as a dict."""
+    return json.loads(_native.scenario_json(_scenario_text(scenario), _sets(overrides)))
+
+
+def simulate(scenario: ScenarioLike = None, overrides: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
+    """Fly the scenario's case; the summary of ``aerocap simulate --json``."""
+    summary, _ = _native.simulate(_scenario_text(scenario), _sets(overrides), False, "")
+    return json.loads(summary)
+
+
+def trajectory(scenario: ScenarioLike = None, overrides: Optional[Mapping[str, Any]] = None) -> pa.Table:
+    """Fly the scenario's case; every step, the rows of ``simulate --out``'s trajectory.parquet."""
+    cmd = _command("trajectory", overrides=overrides)
+    _, batch = _native.simulate(_scenario_text(scenario), _sets(overrides), True, cmd)
+    return pa.Table.from_batches([batch])
+
+
+def corridor(
+    speeds: Any,
+    fpas: Any,
+    scenario: ScenarioLike = None,
+    overrides: Optional[Mapping[str, Any]] = None,
+    theoretical_tol_deg: float = 0.001,
+) -> Tuple[pa.Table, pa.Table]:
+    """The corridor map over entry speed x flight-path angle: ``(cases, corridor)``, the
+    tables of ``aerocap corridor --speeds A:B:STEP --fpas A:B:STEP``. ``speeds`` and ``fpas``
+    are ``(start, stop, step)`` (km/s, deg) or the CLI's ``"A:B:STEP"``."""
+    v, f = _range("speeds", speeds), _range("fpas", fpas)
+    cmd = _command("corridor", speeds=v, fpas=f, overrides=overrides)
+    cases, corr = _native.corridor(
+        _scenario_text(scenario), _sets(overrides), v, f, float(theoretical_tol_deg), cmd
+    )
+    return pa.Table.from_batches([cases]), pa.Table.from_batches([corr])
+
+
+class _Result:
+    """A finished campaign: ``table`` and ``summary`` (the CLI's summary.json)."""
+
+    def __init__(self, table: pa.Table, summary: Dict[str, Any]):
+        self.table = table
+        self.summary = summary
+
+
+def _fly(campaign: Any) -> _Result:
+    # One part per step with the GIL released; KeyboardInterrupt lands between parts.
+    while campaign.step():
+        pass
+    batches, summary = campaign.finish()
+    return _Result(pa.Table.from_batches(batches), json.loads(summary))
+
+
+def montecarlo_summary(
+    cases: int,
+    seed: int,
+    scenario: ScenarioLike = None,
+    overrides: Optional[Mapping[str, Any]] = None,
+    shard: Optional[str] = None,
+) -> Tuple[pa.Table, Dict[str, Any]]:
+    """As :func:`montecarlo`, returning ``(table, summary)``; ``summary`` equals the CLI's
+    summary.json for the same campaign."""
+    if not isinstance(cases, int) or isinstance(cases, bool):
+        err = ScenarioError(f"cases = {cases!r}: allowed range 1 or more (an integer)")
+        err.field, err.value = "cases", repr(cases)
+        raise err
+    if cases < 1:
+        err = ScenarioError(f"cases = {cases}: allowed range 1 or more")
+        err.field, err.value = "cases", str(cases)
+        raise err
+    cmd = _command("montecarlo", cases=cases, seed=seed, overrides=overrides, shard=shard)
+    c = _native.montecarlo(
+        _scenario_text(scenario), _sets(overrides), cases, int(seed), shard, BATCH_CASES, cmd
+    )
+    r = _fly(c)
+    return r.table, r.summary
+
+
+def montecarlo(
+    cases: int,
+    seed: int,
+    scenario: ScenarioLike = None,
+    overrides: Optional[Mapping[str, Any]] = None,
+    shard: Optional[str] = None,
+) -> pa.Table:
+    """A Monte Carlo of ``cases`` dispersed cases from ``seed``: the rows of
+    ``aerocap montecarlo --cases N --seed S [--shard K/M]``'s cases.parquet. Its statistics
+    (the CLI's summary.json) come with :func:`montecarlo_summary`."""
+    return montecarlo_summary(cases, seed, scenario, overrides, shard)[0]
+
+
+def _to_batches(table: Any) -> list:
+    if isinstance(table, pa.RecordBatch):
+        return [table]
+    if isinstance(table, pa.Table):
+        return table.combine_chunks().to_batches()
+    mod = type(table).__module__.split(".")[0]
+    if mod == "pandas":
+        return pa.Table.from_pandas(table, preserve_index=False).to_batches()
+    if mod == "polars":
+        return table.to_arrow().to_batches()
+    if hasattr(table, "__arrow_c_stream__"):
+        return pa.table(table).to_batches()
+    raise TypeError("table: a pandas or polars DataFrame, or a pyarrow Table / RecordBatch")
+
+
+def run_cases(
+    table: Any,
+    scenario: ScenarioLike = None,
+    overrides: Optional[Mapping[str, Any]] = None,
+) -> pa.Table:
+    """Fly one case per row of ``table`` (pandas, polars or pyarrow); columns are scenario
+    keys (``entry.flight_path_angle_deg``, ...; ``case_id`` is reserved: the row index is the
+    case id). The rows of ``aerocap run --cases FILE``'s cases.parquet."""
+    cmd = _command("run_cases", overrides=overrides)
+    c = _native.run_cases(
+        _scenario_text(scenario), _sets(overrides), _to_batches(table), None, BATCH_CASES, cmd
+    )
+    return _fly(c).table

@@ -1,0 +1,41 @@
+"""Type stubs of the public API (python/aerocap/__init__.py)."""
+
+import os
+from typing import Any, Dict, Mapping, Optional, Tuple, Union
+
+import pyarrow as pa
+
+from ._native import BUILD_COMMIT as BUILD_COMMIT
+from ._native import ScenarioError as ScenarioError
+from ._native import __version__ as __version__
+
+ScenarioLike = Union[str, os.PathLike, Mapping[str, Any], None]
+BATCH_CASES: int
+
+def scenario(scenario: ScenarioLike = ..., overrides: Optional[Mapping[str, Any]] = ...) -> Dict[str, Any]: ...
+def simulate(scenario: ScenarioLike = ..., overrides: Optional[Mapping[str, Any]] = ...) -> Dict[str, Any]: ...
+def trajectory(scenario: ScenarioLike = ..., overrides: Optional[Mapping[str, Any]] = ...) -> pa.Table: ...
+def corridor(
+    speeds: Union[Tuple[float, float, float], str],
+    fpas: Union[Tuple[float, float, float], str],
+    scenario: ScenarioLike = ...,
+    overrides: Optional[Mapping[str, Any]] = ...,
+    theoretical_tol_deg: float = ...,
+) -> Tuple[pa.Table, pa.Table]: ...
+def montecarlo(
+    cases: int,
+    seed: int,
+    scenario: ScenarioLike = ...,
+    overrides: Optional[Mapping[str, Any]] = ...,
+    shard: Optional[str] = ...,
+) -> pa.Table: ...
+def montecarlo_summary(
+    cases: int,
+    seed: int,
+    scenario: ScenarioLike = ...,
+    overrides: Optional[Mapping[str, Any]] = ...,
+    shard: Optional[str] = ...,
+) -> Tuple[pa.Table, Dict[str, Any]]: ...
+def run_cases(
+    table: Any, scenario: ScenarioLike = ..., overrides: Optional[Mapping[str, Any]] = ...
+) -> pa.Table: ...

@@ -1,0 +1,188 @@
+"""The Python package against the CLI: the same inputs give the same rows and summaries.
+
+Run after `pip install .`: `pytest python/tests` (the CLI binary: $AEROCAP_BIN, default
+target/debug/aerocap, built by `cargo test`)."""
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+
+import aerocap
+
+ROOT = Path(__file__).resolve().parents[2]
+BIN = os.environ.get("AEROCAP_BIN", str(ROOT / "target" / "debug" / "aerocap"))
+
+
+def cli(*args, cwd=None):
+    r = subprocess.run([BIN, *args], capture_output=True, text=True, cwd=cwd)
+    assert r.returncode == 0, r.stderr
+    return r.stdout
+
+
+def same_rows(a: pa.Table, b: pa.Table):
+    """Equal columns, types and values (chunking and the command-line metadata aside)."""
+    assert a.schema.names == b.schema.names
+    a, b = a.replace_schema_metadata(None), b.replace_schema_metadata(None)
+    assert a.schema.equals(b.schema), (a.schema, b.schema)
+    assert a.num_rows == b.num_rows
+    for name in a.schema.names:
+        x, y = a.column(name).combine_chunks(), b.column(name).combine_chunks()
+        if pa.types.is_floating(x.type):
+            # Bit for bit, NaN included (Arrow's equals has NaN != NaN).
+            assert x.is_null().equals(y.is_null()), name
+            xs = x.fill_null(0.0).to_numpy().view("u8")
+            ys = y.fill_null(0.0).to_numpy().view("u8")
+            assert (xs == ys).all(), name
+        else:
+            assert x.equals(y), name
+
+
+def test_simulate_default_equals_cli():
+    ours = aerocap.simulate()
+    theirs = json.loads(cli("simulate", "--json").splitlines()[0])
+    assert ours == theirs
+    assert ours["outcome"] == "target_match"
+
+
+def test_trajectory_equals_cli(tmp_path):
+    cli("simulate", "--set", "vehicle.max_bank_rate_deg_s=15", "--out", str(tmp_path))
+    theirs = pq.read_table(tmp_path / "trajectory.parquet")
+    ours = aerocap.trajectory(overrides={"vehicle.max_bank_rate_deg_s": 15})
+    same_rows(ours, theirs)
+    md = ours.schema.metadata
+    assert md[b"aerocap.version"] == aerocap.__version__.encode()
+    assert b"[vehicle]" in md[b"aerocap.scenario_toml"]
+
+
+def test_corridor_equals_cli(tmp_path):
+    cli("corridor", "--speeds", "5.5:6.5:0.5", "--fpas", "-20:-10:0.5", "--out", str(tmp_path))
+    cases, corr = aerocap.corridor((5.5, 6.5, 0.5), (-20, -10, 0.5))
+    same_rows(cases, pq.read_table(tmp_path / "cases.parquet"))
+    same_rows(corr, pq.read_table(tmp_path / "corridor.parquet"))
+    assert cases.num_rows == 3 * 21
+
+
+@pytest.mark.parametrize("shard", [None, "1/3"])
+def test_montecarlo_equals_cli(tmp_path, shard):
+    args = ["montecarlo", "--cases", "3000", "--seed", "11", "--out", str(tmp_path), "--quiet"]
+    if shard:
+        args += ["--shard", shard]
+    cli(*args)
+    table, summary = aerocap.montecarlo_summary(3000, 11, shard=shard)
+    same_rows(table, pq.read_table(tmp_path / "cases.parquet"))
+    assert summary == json.loads((tmp_path / "summary.json").read_text())
+    md = table.schema.metadata
+    assert md[b"aerocap.seed"] == b"11" and md[b"aerocap.cases"] == b"3000"
+    plain = aerocap.montecarlo(3000, 11, shard=shard)
+    assert plain.equals(table)
+
+
+def test_scenario_dict_and_overrides():
+    s = aerocap.scenario({"vehicle": {"lift_to_drag": 0.5}}, {"target.apoapsis_altitude_km": 800})
+    assert s["vehicle"]["lift_to_drag"] == 0.5
+    assert s["target"]["apoapsis_altitude_km"] == 800
+    toml_text = "[vehicle]\nlift_to_drag = 0.5\n"
+    assert aerocap.simulate(toml_text) == aerocap.simulate({"vehicle": {"lift_to_drag": 0.5}})
+
+
+@pytest.mark.parametrize(
+    "overrides, field, value",
+    [
+        ({"vehicle.mass_kg": -1}, "vehicle.mass_kg", "-1"),
+        ({"entry.flight_path_angle_deg": float("nan")}, "entry.flight_path_angle_deg", "NaN"),
+        ({"vehicle.wings": 2}, "vehicle.wings", None),
+    ],
+)
+def test_bad_input_raises_scenario_error(overrides, field, value):
+    with pytest.raises(aerocap.ScenarioError) as e:
+        aerocap.simulate(overrides=overrides)
+    assert isinstance(e.value, ValueError)
+    assert e.value.field == field
+    if value is not None:
+        assert e.value.value.lower() == value.lower()
+    # The CLI's one line, word for word.
+    sets = [f"{k}={aerocap._toml_value(v)}" for k, v in overrides.items()]
+    r = subprocess.run([BIN, "simulate", *sum((["--set", s] for s in sets), [])],
+                       capture_output=True, text=True)
+    assert r.returncode == 2
+    assert str(e.value) in r.stderr
+
+
+def test_bad_campaign_input_names_the_field():
+    with pytest.raises(aerocap.ScenarioError) as e:
+        aerocap.montecarlo(0, 1)
+    assert e.value.field == "cases"
+    with pytest.raises(aerocap.ScenarioError) as e:
+        aerocap.corridor((6, 5, 0.1), (-20, -10, 0.5))
+    assert "speeds" in str(e.value)
+    with pytest.raises(aerocap.ScenarioError) as e:
+        aerocap.montecarlo(10, 1, shard="3/2")
+    assert e.value.field == "shard"
+
+
+def cases_frame():
+    import pandas as pd
+
+    return pd.DataFrame(
+        {
+            "entry.flight_path_angle_deg": [-12.0, -11.5, -11.0, -10.5],
+            "guidance.mode": ["predguid", "fnpag", "predguid", "fnpag"],
+            "vehicle.max_bank_rate_deg_s": [15.0, 15.0, 10.0, 20.0],
+        }
+    )
+
+
+def test_run_cases_from_pandas_and_pyarrow_equal_cli(tmp_path):
+    df = cases_frame()
+    from_pandas = aerocap.run_cases(df)
+    from_arrow = aerocap.run_cases(pa.Table.from_pandas(df, preserve_index=False))
+    assert from_pandas.equals(from_arrow)
+    csv = tmp_path / "cases.csv"
+    df.to_csv(csv, index=False)
+    cli("run", "--cases", str(csv), "--out", str(tmp_path / "out"), "--quiet")
+    same_rows(from_pandas, pq.read_table(tmp_path / "out" / "cases.parquet"))
+    assert from_pandas.column("guidance.mode").to_pylist() == list(df["guidance.mode"])
+    assert from_pandas.column("case_id").to_pylist() == [0, 1, 2, 3]
+
+
+def test_run_cases_from_polars():
+    pl = pytest.importorskip("polars")
+    df = cases_frame()
+    assert aerocap.run_cases(pl.from_pandas(df)).equals(aerocap.run_cases(df))
+
+
+def test_ctrl_c_interrupts_a_long_run():
+    code = (
+        "import aerocap, sys\n"
+        "print('started', flush=True)\n"
+        "aerocap.montecarlo(10**8, 1)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(2.0)
+    t0 = time.time()
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode != 0
+    assert "KeyboardInterrupt" in err, err
+    print(f"interrupted {time.time() - t0:.2f} s after SIGINT")
+
+
+def test_readme_pandas_example():
+    text = (ROOT / "README.md").read_text()
+    block = re.search(r"## Python.*?```python\n(.*?)```", text, re.S)
+    assert block, "README has a Python section with a python block"
+    env = {"__name__": "__readme__"}
+    exec(compile(block.group(1), "README.md", "exec"), env)
+    pivot = env["pivot"]
+    assert pivot.shape[0] > 0 and pivot.shape[1] > 0
