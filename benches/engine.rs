@@ -5,7 +5,7 @@
 //! FNPAG) at 4 and 1 lanes per group with a 15 deg/s actuator. Run: `cargo bench --bench engine`.
 
 use aerocap::engine::{run_batch, RunConfig};
-use aerocap::kernels::{f64x4, rk4, Dynamics, LaneParams, State, V3};
+use aerocap::kernels::{rk4, Dynamics, F64v, LaneParams, State, V3};
 use aerocap::scenario::Scenario;
 use aerocap::simulate::spread_cases;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
@@ -28,20 +28,20 @@ fn kernels(c: &mut Criterion) {
     let r0 = cfg.planet.radius_km + 60.0;
     let y = State {
         r: V3::new(
-            f64x4::new([r0, r0 - 1.0, r0 - 2.0, r0 - 3.0]),
-            f64x4::splat(10.0),
-            f64x4::splat(-5.0),
+            F64v::new(std::array::from_fn(|i| r0 - i as f64)),
+            F64v::splat(10.0),
+            F64v::splat(-5.0),
         ),
-        v: V3::new(f64x4::splat(-0.3), f64x4::splat(5.6), f64x4::splat(0.1)),
-        heat_load_j_cm2: f64x4::ZERO,
+        v: V3::new(F64v::splat(-0.3), F64v::splat(5.6), F64v::splat(0.1)),
+        heat_load_j_cm2: F64v::ZERO,
     };
     let p = LaneParams {
-        inv_beta_m2_kg: f64x4::splat(1.0 / 1025.0),
-        lift_to_drag: f64x4::splat(1.5),
-        cos_bank: f64x4::splat(0.5),
-        sin_bank: f64x4::splat(0.866),
-        density_scale: f64x4::ONE,
-        heat_coeff: f64x4::splat(cfg.heating.coefficient(1.125)),
+        inv_beta_m2_kg: F64v::splat(1.0 / 1025.0),
+        lift_to_drag: F64v::splat(1.5),
+        cos_bank: F64v::splat(0.5),
+        sin_bank: F64v::splat(0.866),
+        density_scale: F64v::ONE,
+        heat_coeff: F64v::splat(cfg.heating.coefficient(1.125)),
     };
     let mut g = c.benchmark_group("kernels");
     g.throughput(Throughput::Elements(4)); // lane-evaluations per call
@@ -49,7 +49,7 @@ fn kernels(c: &mut Criterion) {
         b.iter(|| dy.derivative(black_box(&y), black_box(&p)))
     });
     g.bench_function("rk4_step_x4", |b| {
-        b.iter(|| rk4::step(&dy, black_box(&y), black_box(&p), f64x4::splat(0.5)))
+        b.iter(|| rk4::step(&dy, black_box(&y), black_box(&p), F64v::splat(0.5)))
     });
     g.finish();
 }
@@ -125,6 +125,8 @@ fn guidance(c: &mut Criterion) {
         max_time_s: pg.predictor.max_time_s,
         actuator_step_s: 0.5,
         adaptive: None,
+        thin_density_kg_m3: 0.0, // the fixed step everywhere
+        thin_step_s: 1.0,
     };
     let (r, v, speed) = targeting_state(&s);
     let job = |cos: f64| Job {

@@ -15,7 +15,7 @@
 //! linearly over a step), which is what the equations of motion fly during the step: second
 //! order in the step, so a 4 s predictor step still carries the right lift through a reversal.
 
-use wide::f64x4;
+use crate::F64v;
 
 /// Which way a bank move goes round the circle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -61,33 +61,27 @@ impl BankLimits {
 /// Four lanes of actuator state.
 #[derive(Clone, Copy, Debug)]
 pub struct BankState {
-    pub bank_rad: f64x4,
-    pub rate_rad_s: f64x4,
+    pub bank_rad: F64v,
+    pub rate_rad_s: F64v,
 }
 
 /// `x` wrapped to [-pi, pi) (`round` takes ties away from zero, so +pi becomes -pi).
 #[inline(always)]
-pub fn wrap_pi(x: f64x4) -> f64x4 {
-    let tau = f64x4::splat(std::f64::consts::TAU);
+pub fn wrap_pi(x: F64v) -> F64v {
+    let tau = F64v::splat(std::f64::consts::TAU);
     x - tau * (x / tau).round()
 }
 
 /// Advance every lane by `dt` towards `target`; returns the new state and the bank at
 /// mid-step.
 #[inline(always)]
-pub fn slew(
-    s: BankState,
-    target: f64x4,
-    via: f64x4,
-    dt: f64x4,
-    lim: BankLimits,
-) -> (BankState, f64x4) {
+pub fn slew(s: BankState, target: F64v, via: F64v, dt: F64v, lim: BankLimits) -> (BankState, F64v) {
     if lim.is_ideal() {
         let t = wrap_pi(target);
         return (
             BankState {
                 bank_rad: t,
-                rate_rad_s: f64x4::ZERO,
+                rate_rad_s: F64v::ZERO,
             },
             t,
         );
@@ -95,19 +89,19 @@ pub fn slew(
     let shortest = wrap_pi(target - s.bank_rad);
     // Through lift up: the plain difference of two angles in [-pi, pi) never crosses +-pi;
     // through lift down: that of two angles in [0, 2 pi) never crosses 0.
-    let tau = f64x4::splat(std::f64::consts::TAU);
+    let tau = F64v::splat(std::f64::consts::TAU);
     let up = wrap_pi(target) - s.bank_rad;
-    let to_2pi = |x: f64x4| {
+    let to_2pi = |x: F64v| {
         let w = wrap_pi(x);
-        w.simd_lt(f64x4::ZERO).select(w + tau, w)
+        w.simd_lt(F64v::ZERO).select(w + tau, w)
     };
     let down = to_2pi(target) - to_2pi(s.bank_rad);
     let err = via
-        .simd_eq(f64x4::ONE)
-        .select(up, via.simd_eq(f64x4::splat(2.0)).select(down, shortest));
-    let big = f64x4::splat(f64::MAX);
+        .simd_eq(F64v::ONE)
+        .select(up, via.simd_eq(F64v::splat(2.0)).select(down, shortest));
+    let big = F64v::splat(f64::MAX);
     let r_max = if lim.max_rate_rad_s > 0.0 {
-        f64x4::splat(lim.max_rate_rad_s)
+        F64v::splat(lim.max_rate_rad_s)
     } else {
         big
     };
@@ -115,41 +109,41 @@ pub fn slew(
     let stoppable = if lim.max_accel_rad_s2 > 0.0 {
         s.rate_rad_s
             .abs()
-            .simd_le(f64x4::splat(lim.max_accel_rad_s2) * dt)
+            .simd_le(F64v::splat(lim.max_accel_rad_s2) * dt)
     } else {
-        f64x4::splat(f64::from_bits(u64::MAX))
+        F64v::splat(f64::from_bits(u64::MAX))
     };
     let (v_new, step, mean_off) = if lim.max_accel_rad_s2 > 0.0 {
-        let a = f64x4::splat(lim.max_accel_rad_s2);
+        let a = F64v::splat(lim.max_accel_rad_s2);
         let mag = err.abs();
-        let sign = f64x4::ONE.flip_signs(err);
+        let sign = F64v::ONE.flip_signs(err);
         // The largest end-of-step speed v from which the bank can still stop on the command
         // after this step: v^2 = 2 a (|e| - (v0 + v) dt / 2), v0 the speed towards it now.
         let v0 = s.rate_rad_s * sign;
-        let rhs = f64x4::splat(2.0) * a * (mag - v0 * dt * f64x4::HALF);
+        let rhs = F64v::splat(2.0) * a * (mag - v0 * dt * F64v::HALF);
         let adt = a * dt;
         let v_stop = (adt
-            .mul_add(adt, f64x4::splat(4.0) * rhs)
-            .max(f64x4::ZERO)
+            .mul_add(adt, F64v::splat(4.0) * rhs)
+            .max(F64v::ZERO)
             .sqrt()
             - adt)
-            * f64x4::HALF;
-        let v_des = sign * r_max.min(v_stop.max(f64x4::ZERO));
+            * F64v::HALF;
+        let v_des = sign * r_max.min(v_stop.max(F64v::ZERO));
         let dv = (v_des - s.rate_rad_s).max(-a * dt).min(a * dt);
         let v1 = s.rate_rad_s + dv;
-        let step = f64x4::HALF * (s.rate_rad_s + v1) * dt;
-        let mid = s.rate_rad_s * dt * f64x4::HALF + dv * dt * f64x4::splat(0.125);
+        let step = F64v::HALF * (s.rate_rad_s + v1) * dt;
+        let mid = s.rate_rad_s * dt * F64v::HALF + dv * dt * F64v::splat(0.125);
         (v1, step, mid)
     } else {
         let step = err.max(-r_max * dt).min(r_max * dt);
-        (step / dt, step, step * f64x4::HALF)
+        (step / dt, step, step * F64v::HALF)
     };
     // A step that would carry the bank past its command stops on it, if the rate it has can
     // be removed within the step; faster, it overshoots and comes back (the command moved).
     let past = (step - err) * err;
-    let arrive = (past.simd_ge(f64x4::ZERO) & stoppable) | err.abs().simd_lt(f64x4::splat(1e-12));
+    let arrive = (past.simd_ge(F64v::ZERO) & stoppable) | err.abs().simd_lt(F64v::splat(1e-12));
     let step = arrive.select(err, step);
-    let v_new = arrive.select(f64x4::ZERO, v_new);
+    let v_new = arrive.select(F64v::ZERO, v_new);
     let mean_off = arrive.select(mean_off.max(-err.abs()).min(err.abs()), mean_off);
     let mean_off = mean_off.max(-step.abs()).min(step.abs());
     (

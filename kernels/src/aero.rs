@@ -7,27 +7,27 @@
 //! D/m = q/beta, L/m = (L/D) q/beta (thesis eq. 2.34-2.36).
 
 use crate::vec3::V3;
-use wide::f64x4;
+use crate::F64v;
 
 /// Aerodynamic acceleration in km/s^2. `v_rel` km/s, `r` km, `drag_accel_m_s2` = q/beta.
 #[inline(always)]
 pub fn acceleration(
     r: V3,
     v_rel: V3,
-    inv_v: f64x4,
-    drag_accel_m_s2: f64x4,
-    lift_to_drag: f64x4,
-    cos_bank: f64x4,
-    sin_bank: f64x4,
+    inv_v: F64v,
+    drag_accel_m_s2: F64v,
+    lift_to_drag: F64v,
+    cos_bank: F64v,
+    sin_bank: F64v,
 ) -> V3 {
     let vhat = v_rel.scale(inv_v);
     let s = v_rel.cross(r);
     // |v x r| vanishes only for vertical flight, excluded by the entry checks; the floor keeps
     // such a lane finite for one evaluation so that it fails cleanly instead of poisoning output.
-    let inv_s = f64x4::ONE / s.norm().max(f64x4::splat(1e-300));
+    let inv_s = F64v::ONE / s.norm().max(F64v::splat(1e-300));
     let n_side = s.scale(inv_s);
     let n_up = n_side.cross(vhat);
-    let d_km = drag_accel_m_s2 * f64x4::splat(1e-3);
+    let d_km = drag_accel_m_s2 * F64v::splat(1e-3);
     let l_km = d_km * lift_to_drag;
     let lc = l_km * cos_bank;
     let ls = l_km * sin_bank;
@@ -40,6 +40,6 @@ pub fn acceleration(
 
 /// Sensed aerodynamic load in g: (q/beta) sqrt(1 + (L/D)^2) / g0.
 #[inline(always)]
-pub fn g_load(drag_accel_m_s2: f64x4, lift_to_drag: f64x4, g0_m_s2: f64) -> f64x4 {
-    drag_accel_m_s2 * lift_to_drag.mul_add(lift_to_drag, f64x4::ONE).sqrt() / f64x4::splat(g0_m_s2)
+pub fn g_load(drag_accel_m_s2: F64v, lift_to_drag: F64v, g0_m_s2: f64) -> F64v {
+    drag_accel_m_s2 * lift_to_drag.mul_add(lift_to_drag, F64v::ONE).sqrt() / F64v::splat(g0_m_s2)
 }

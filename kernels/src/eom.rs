@@ -12,14 +12,14 @@ use crate::gravity;
 use crate::heating::HeatingModel;
 use crate::planet::Planet;
 use crate::vec3::V3;
-use wide::f64x4;
+use crate::F64v;
 
 /// Four lanes of state.
 #[derive(Clone, Copy, Debug)]
 pub struct State {
     pub r: V3,
     pub v: V3,
-    pub heat_load_j_cm2: f64x4,
+    pub heat_load_j_cm2: F64v,
 }
 
 /// Time derivative of [`State`].
@@ -27,7 +27,7 @@ pub type Derivative = State;
 
 impl State {
     #[inline(always)]
-    pub fn add_scaled(self, d: &Derivative, h: f64x4) -> State {
+    pub fn add_scaled(self, d: &Derivative, h: F64v) -> State {
         State {
             r: self.r.add_scaled(d.r, h),
             v: self.v.add_scaled(d.v, h),
@@ -35,7 +35,7 @@ impl State {
         }
     }
     #[inline(always)]
-    pub fn select(mask: f64x4, a: &State, b: &State) -> State {
+    pub fn select(mask: F64v, a: &State, b: &State) -> State {
         State {
             r: V3::select(mask, a.r, b.r),
             v: V3::select(mask, a.v, b.v),
@@ -44,7 +44,7 @@ impl State {
     }
     /// Lanes whose seven components are all finite.
     #[inline(always)]
-    pub fn finite_mask(&self) -> f64x4 {
+    pub fn finite_mask(&self) -> F64v {
         self.r.x.is_finite()
             & self.r.y.is_finite()
             & self.r.z.is_finite()
@@ -59,14 +59,14 @@ impl State {
 #[derive(Clone, Copy, Debug)]
 pub struct LaneParams {
     /// 1 / ballistic coefficient, m^2/kg.
-    pub inv_beta_m2_kg: f64x4,
-    pub lift_to_drag: f64x4,
-    pub cos_bank: f64x4,
-    pub sin_bank: f64x4,
+    pub inv_beta_m2_kg: F64v,
+    pub lift_to_drag: F64v,
+    pub cos_bank: F64v,
+    pub sin_bank: F64v,
     /// Multiplies the model density (truth dispersions, robustness cases).
-    pub density_scale: f64x4,
+    pub density_scale: F64v,
     /// See [`HeatingModel::coefficient`].
-    pub heat_coeff: f64x4,
+    pub heat_coeff: F64v,
 }
 
 /// Everything shared by all lanes of a run.
@@ -82,20 +82,20 @@ pub struct Dynamics<'a, A: DensityModel> {
 /// Flight quantities at a state, for events, peaks and output.
 #[derive(Clone, Copy, Debug)]
 pub struct Diagnostics {
-    pub radius_km: f64x4,
-    pub altitude_km: f64x4,
-    pub speed_relative_km_s: f64x4,
-    pub density_kg_m3: f64x4,
-    pub dynamic_pressure_pa: f64x4,
+    pub radius_km: F64v,
+    pub altitude_km: F64v,
+    pub speed_relative_km_s: F64v,
+    pub density_kg_m3: F64v,
+    pub dynamic_pressure_pa: F64v,
     /// q / beta, m/s^2
-    pub drag_accel_m_s2: f64x4,
-    pub heat_flux_w_cm2: f64x4,
+    pub drag_accel_m_s2: F64v,
+    pub heat_flux_w_cm2: F64v,
 }
 
 impl<A: DensityModel> Dynamics<'_, A> {
     #[inline(always)]
-    fn omega(&self) -> f64x4 {
-        f64x4::splat(self.planet.omega_rad_s)
+    fn omega(&self) -> F64v {
+        F64v::splat(self.planet.omega_rad_s)
     }
 
     /// Planet-relative velocity v - omega x r (omega along +z).
@@ -106,16 +106,16 @@ impl<A: DensityModel> Dynamics<'_, A> {
     }
 
     #[inline(always)]
-    fn air(&self, p: &LaneParams, radius_km: f64x4, v_rel: V3) -> (f64x4, Diagnostics) {
-        let altitude_km = radius_km - f64x4::splat(self.planet.radius_km);
+    fn air(&self, p: &LaneParams, radius_km: F64v, v_rel: V3) -> (F64v, Diagnostics) {
+        let altitude_km = radius_km - F64v::splat(self.planet.radius_km);
         let speed = v_rel.norm();
         let rho = if self.atmosphere_enabled {
             self.atmosphere.density_kg_m3(altitude_km) * p.density_scale
         } else {
-            f64x4::ZERO
+            F64v::ZERO
         };
-        let v_m_s = speed * f64x4::splat(1000.0);
-        let q_pa = f64x4::HALF * rho * v_m_s * v_m_s;
+        let v_m_s = speed * F64v::splat(1000.0);
+        let q_pa = F64v::HALF * rho * v_m_s * v_m_s;
         let drag = q_pa * p.inv_beta_m2_kg;
         let heat = self.heating.heat_flux_w_cm2(p.heat_coeff, rho, speed);
         (
@@ -147,7 +147,7 @@ impl<A: DensityModel> Dynamics<'_, A> {
     ) -> (Derivative, Diagnostics) {
         let r2 = s.r.norm2();
         let radius = r2.sqrt();
-        let inv_r = f64x4::ONE / radius;
+        let inv_r = F64v::ONE / radius;
         let g = gravity::acceleration(&self.planet, s.r, inv_r);
         let (a, d) = self.aero_at(s, p, radius);
         (
@@ -167,10 +167,10 @@ impl<A: DensityModel> Dynamics<'_, A> {
     }
 
     #[inline(always)]
-    fn aero_at(&self, s: &State, p: &LaneParams, radius: f64x4) -> (V3, Diagnostics) {
+    fn aero_at(&self, s: &State, p: &LaneParams, radius: F64v) -> (V3, Diagnostics) {
         let v_rel = self.relative_velocity(s);
         let (speed, d) = self.air(p, radius, v_rel);
-        let inv_v = f64x4::ONE / speed.max(f64x4::splat(1e-300));
+        let inv_v = F64v::ONE / speed.max(F64v::splat(1e-300));
         let a = aero::acceleration(
             s.r,
             v_rel,

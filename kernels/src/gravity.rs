@@ -7,20 +7,20 @@
 
 use crate::planet::Planet;
 use crate::vec3::V3;
-use wide::f64x4;
+use crate::F64v;
 
 /// Gravity acceleration at inertial position `r` (km), given `inv_r = 1/|r|`.
 #[inline(always)]
-pub fn acceleration(p: &Planet, r: V3, inv_r: f64x4) -> V3 {
+pub fn acceleration(p: &Planet, r: V3, inv_r: F64v) -> V3 {
     let inv_r2 = inv_r * inv_r;
-    let mu_r3 = f64x4::splat(p.mu_km3_s2) * inv_r2 * inv_r;
+    let mu_r3 = F64v::splat(p.mu_km3_s2) * inv_r2 * inv_r;
     let s = r.z * inv_r;
     let s2 = s * s;
     // f = 1.5 J2 (R/r)^2
-    let f = f64x4::splat(1.5 * p.j2 * p.radius_km * p.radius_km) * inv_r2;
-    let five_s2 = f64x4::splat(5.0) * s2;
-    let kxy = -mu_r3 * f.mul_add(f64x4::ONE - five_s2, f64x4::ONE);
-    let kz = -mu_r3 * f.mul_add(f64x4::splat(3.0) - five_s2, f64x4::ONE);
+    let f = F64v::splat(1.5 * p.j2 * p.radius_km * p.radius_km) * inv_r2;
+    let five_s2 = F64v::splat(5.0) * s2;
+    let kxy = -mu_r3 * f.mul_add(F64v::ONE - five_s2, F64v::ONE);
+    let kz = -mu_r3 * f.mul_add(F64v::splat(3.0) - five_s2, F64v::ONE);
     V3::new(r.x * kxy, r.y * kxy, r.z * kz)
 }
 
@@ -36,6 +36,6 @@ pub fn potential(p: &Planet, r: [f64; 3]) -> f64 {
 /// Scalar convenience wrapper (lane 0 of a splatted call).
 pub fn acceleration_scalar(p: &Planet, r: [f64; 3]) -> [f64; 3] {
     let rv = V3::splat(r);
-    let inv_r = f64x4::ONE / rv.norm();
+    let inv_r = F64v::ONE / rv.norm();
     acceleration(p, rv, inv_r).lane(0)
 }

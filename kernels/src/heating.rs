@@ -2,7 +2,7 @@
 //! speed (km/s). Each lane carries a precomputed coefficient (it folds in the nose radius),
 //! so the hot path is `coeff * sqrt(rho) * V^n`.
 
-use wide::f64x4;
+use crate::F64v;
 
 /// Metres per foot (exact, international foot).
 pub const M_PER_FT: f64 = 0.3048;
@@ -45,7 +45,7 @@ impl HeatingModel {
 
     /// Heat flux in W/cm^2.
     #[inline(always)]
-    pub fn heat_flux_w_cm2(self, coeff: f64x4, rho: f64x4, v_km_s: f64x4) -> f64x4 {
+    pub fn heat_flux_w_cm2(self, coeff: F64v, rho: F64v, v_km_s: F64v) -> F64v {
         let v3 = v_km_s * v_km_s * v_km_s;
         let base = coeff * rho.sqrt() * v3;
         match self {

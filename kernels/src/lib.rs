@@ -1,5 +1,6 @@
-//! Lane math for aerocap: every function works on four independent cases at once
-//! (`wide::f64x4`). Nothing here does I/O or allocates on the hot path.
+//! Lane math for aerocap: every function works on `LANES` independent cases at once
+//! ([`F64v`]: `wide::f64x4`, or `wide::f64x8` in a build with the `aerocap_lanes8` cfg; see
+//! build.rs). Nothing here does I/O or allocates on the hot path.
 //!
 //! Conventions (all modules):
 //! - Frame: Mars-centred inertial (MCI), z along the spin axis, x through the prime
@@ -20,10 +21,15 @@ pub mod rk4;
 pub mod rk45;
 pub mod vec3;
 
-pub use wide::f64x4;
+/// The SIMD vector of this build: one f64 per case of a lane group.
+#[cfg(not(aerocap_lanes8))]
+pub type F64v = wide::f64x4;
+/// The SIMD vector of this build: one f64 per case of a lane group.
+#[cfg(aerocap_lanes8)]
+pub type F64v = wide::f64x8;
 
 /// Number of cases one SIMD group advances per instruction.
-pub const LANES: usize = 4;
+pub const LANES: usize = if cfg!(aerocap_lanes8) { 8 } else { 4 };
 
 pub use actuator::{BankLimits, BankState};
 pub use atmosphere::{

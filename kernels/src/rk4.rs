@@ -3,10 +3,10 @@
 
 use crate::atmosphere::DensityModel;
 use crate::eom::{Diagnostics, Dynamics, LaneParams, State};
-use wide::f64x4;
+use crate::F64v;
 
 #[inline(always)]
-pub fn step<A: DensityModel>(dyn_: &Dynamics<'_, A>, y: &State, p: &LaneParams, h: f64x4) -> State {
+pub fn step<A: DensityModel>(dyn_: &Dynamics<'_, A>, y: &State, p: &LaneParams, h: F64v) -> State {
     step_with_diagnostics(dyn_, y, p, h).0
 }
 
@@ -16,16 +16,16 @@ pub fn step_with_diagnostics<A: DensityModel>(
     dyn_: &Dynamics<'_, A>,
     y: &State,
     p: &LaneParams,
-    h: f64x4,
+    h: F64v,
 ) -> (State, Diagnostics) {
-    let half = h * f64x4::HALF;
+    let half = h * F64v::HALF;
     let (k1, diag) = dyn_.derivative_with_diagnostics(y, p);
     let k2 = dyn_.derivative(&y.add_scaled(&k1, half), p);
     let k3 = dyn_.derivative(&y.add_scaled(&k2, half), p);
     let k4 = dyn_.derivative(&y.add_scaled(&k3, h), p);
-    let sixth = h * f64x4::splat(1.0 / 6.0);
-    let two = f64x4::splat(2.0);
-    let comb = |a: f64x4, b: f64x4, c: f64x4, d: f64x4| two.mul_add(b + c, a + d);
+    let sixth = h * F64v::splat(1.0 / 6.0);
+    let two = F64v::splat(2.0);
+    let comb = |a: F64v, b: F64v, c: F64v, d: F64v| two.mul_add(b + c, a + d);
     let next = State {
         r: y.r.add_scaled(
             crate::vec3::V3::new(

@@ -12,7 +12,7 @@
 use crate::atmosphere::DensityModel;
 use crate::eom::{Derivative, Dynamics, LaneParams, State};
 use crate::vec3::V3;
-use wide::f64x4;
+use crate::F64v;
 
 const A21: f64 = 1.0 / 5.0;
 const A31: f64 = 3.0 / 40.0;
@@ -45,12 +45,12 @@ const E7: f64 = -1.0 / 40.0;
 
 /// `y + h sum(w_i k_i)` for the listed stages.
 #[inline(always)]
-fn combine(y: &State, h: f64x4, terms: &[(f64, &Derivative)]) -> State {
+fn combine(y: &State, h: F64v, terms: &[(f64, &Derivative)]) -> State {
     let mut r = y.r;
     let mut v = y.v;
     let mut q = y.heat_load_j_cm2;
     for (w, k) in terms {
-        let hw = h * f64x4::splat(*w);
+        let hw = h * F64v::splat(*w);
         r = r.add_scaled(k.r, hw);
         v = v.add_scaled(k.v, hw);
         q = k.heat_load_j_cm2.mul_add(hw, q);
@@ -63,7 +63,7 @@ fn combine(y: &State, h: f64x4, terms: &[(f64, &Derivative)]) -> State {
 }
 
 #[inline(always)]
-fn max_abs(a: V3) -> f64x4 {
+fn max_abs(a: V3) -> F64v {
     a.x.abs().max(a.y.abs()).max(a.z.abs())
 }
 
@@ -77,8 +77,8 @@ pub fn step<A: DensityModel>(
     y: &State,
     k1: &Derivative,
     p: &LaneParams,
-    h: f64x4,
-) -> (State, f64x4, f64x4, Derivative) {
+    h: F64v,
+) -> (State, F64v, F64v, Derivative) {
     let k2 = dy.derivative(&combine(y, h, &[(A21, k1)]), p);
     let k3 = dy.derivative(&combine(y, h, &[(A31, k1), (A32, &k2)]), p);
     let k4 = dy.derivative(&combine(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]), p);
@@ -103,7 +103,7 @@ pub fn step<A: DensityModel>(
     let zero = State {
         r: V3::splat([0.0; 3]),
         v: V3::splat([0.0; 3]),
-        heat_load_j_cm2: f64x4::ZERO,
+        heat_load_j_cm2: F64v::ZERO,
     };
     let e = combine(
         &zero,

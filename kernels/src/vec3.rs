@@ -1,26 +1,26 @@
-//! Three-component vectors of lanes: `V3 { x, y, z }` with each component an `f64x4`.
+//! Three-component vectors of lanes: `V3 { x, y, z }` with each component an `F64v`.
 
+use crate::F64v;
 use std::ops::{Add, Mul, Neg, Sub};
-use wide::f64x4;
 
 #[derive(Clone, Copy, Debug)]
 pub struct V3 {
-    pub x: f64x4,
-    pub y: f64x4,
-    pub z: f64x4,
+    pub x: F64v,
+    pub y: F64v,
+    pub z: F64v,
 }
 
 impl V3 {
     #[inline(always)]
-    pub fn new(x: f64x4, y: f64x4, z: f64x4) -> Self {
+    pub fn new(x: F64v, y: F64v, z: F64v) -> Self {
         Self { x, y, z }
     }
     #[inline(always)]
     pub fn splat(v: [f64; 3]) -> Self {
-        Self::new(f64x4::splat(v[0]), f64x4::splat(v[1]), f64x4::splat(v[2]))
+        Self::new(F64v::splat(v[0]), F64v::splat(v[1]), F64v::splat(v[2]))
     }
     #[inline(always)]
-    pub fn dot(self, o: V3) -> f64x4 {
+    pub fn dot(self, o: V3) -> F64v {
         self.x.mul_add(o.x, self.y.mul_add(o.y, self.z * o.z))
     }
     #[inline(always)]
@@ -32,20 +32,20 @@ impl V3 {
         )
     }
     #[inline(always)]
-    pub fn norm2(self) -> f64x4 {
+    pub fn norm2(self) -> F64v {
         self.dot(self)
     }
     #[inline(always)]
-    pub fn norm(self) -> f64x4 {
+    pub fn norm(self) -> F64v {
         self.norm2().sqrt()
     }
     #[inline(always)]
-    pub fn scale(self, s: f64x4) -> V3 {
+    pub fn scale(self, s: F64v) -> V3 {
         V3::new(self.x * s, self.y * s, self.z * s)
     }
     /// `self + o * s`, fused.
     #[inline(always)]
-    pub fn add_scaled(self, o: V3, s: f64x4) -> V3 {
+    pub fn add_scaled(self, o: V3, s: F64v) -> V3 {
         V3::new(
             o.x.mul_add(s, self.x),
             o.y.mul_add(s, self.y),
@@ -63,7 +63,7 @@ impl V3 {
     }
     /// Per-lane choice: where `mask` is set take `self`, else `other`.
     #[inline(always)]
-    pub fn select(mask: f64x4, a: V3, b: V3) -> V3 {
+    pub fn select(mask: F64v, a: V3, b: V3) -> V3 {
         V3::new(
             mask.select(a.x, b.x),
             mask.select(a.y, b.y),
@@ -93,10 +93,10 @@ impl Neg for V3 {
         V3::new(-self.x, -self.y, -self.z)
     }
 }
-impl Mul<f64x4> for V3 {
+impl Mul<F64v> for V3 {
     type Output = V3;
     #[inline(always)]
-    fn mul(self, s: f64x4) -> V3 {
+    fn mul(self, s: F64v) -> V3 {
         self.scale(s)
     }
 }

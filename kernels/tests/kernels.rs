@@ -78,7 +78,10 @@ fn validation_cospar_simd_matches_scalar_formula() {
         };
         let expect = b.reference_density_kg_m3
             * (-(h - b.reference_altitude_km) / b.scale_height_km(h)).exp();
-        let lanes = m.density_kg_m3(f64x4::new([h, 0.0, h, 120.0])).to_array();
+        let pattern = [h, 0.0, h, 120.0];
+        let lanes = m
+            .density_kg_m3(F64v::new(std::array::from_fn(|i| pattern[i % 4])))
+            .to_array();
         assert!(
             rel(lanes[0], expect) < 1e-14,
             "h = {h}: {} vs {expect}",
@@ -173,9 +176,9 @@ fn validation_fuhry_heating_by_hand() {
     let m = HeatingModel::Fuhry;
     let got = m
         .heat_flux_w_cm2(
-            f64x4::splat(m.coefficient(rn_m)),
-            f64x4::splat(rho),
-            f64x4::splat(v_km_s),
+            F64v::splat(m.coefficient(rn_m)),
+            F64v::splat(rho),
+            F64v::splat(v_km_s),
         )
         .to_array()[0];
     assert!(rel(got, expect) < 1e-13, "{got} vs {expect}");
@@ -184,9 +187,9 @@ fn validation_fuhry_heating_by_hand() {
     let expect = 1.9027e-4 * (rho / rn_m).sqrt() * (v_km_s * 1000.0).powi(3) / 1e4;
     let got = sg
         .heat_flux_w_cm2(
-            f64x4::splat(sg.coefficient(rn_m)),
-            f64x4::splat(rho),
-            f64x4::splat(v_km_s),
+            F64v::splat(sg.coefficient(rn_m)),
+            F64v::splat(rho),
+            F64v::splat(v_km_s),
         )
         .to_array()[0];
     assert!(rel(got, expect) < 1e-13);
@@ -200,9 +203,9 @@ fn validation_fuhry_vs_sutton_graves_ratio() {
         let s = HeatingModel::SuttonGraves;
         let q = |m: HeatingModel| {
             m.heat_flux_w_cm2(
-                f64x4::splat(m.coefficient(1.125)),
-                f64x4::splat(1e-4),
-                f64x4::splat(v),
+                F64v::splat(m.coefficient(1.125)),
+                F64v::splat(1e-4),
+                F64v::splat(v),
             )
             .to_array()[0]
         };
@@ -220,17 +223,17 @@ fn validation_aerodynamic_forces_geometry() {
     let q_over_beta = 2.0; // m/s^2
     let ld = 1.5;
     let acc = |bank_deg: f64| {
-        let b = f64x4::splat(bank_deg.to_radians());
+        let b = F64v::splat(bank_deg.to_radians());
         let (s, c) = (
-            f64x4::new(b.to_array().map(f64::sin)),
-            f64x4::new(b.to_array().map(f64::cos)),
+            F64v::new(b.to_array().map(f64::sin)),
+            F64v::new(b.to_array().map(f64::cos)),
         );
         aero::acceleration(
             r,
             v,
-            f64x4::splat(0.2),
-            f64x4::splat(q_over_beta),
-            f64x4::splat(ld),
+            F64v::splat(0.2),
+            F64v::splat(q_over_beta),
+            F64v::splat(ld),
             c,
             s,
         )
@@ -245,7 +248,7 @@ fn validation_aerodynamic_forces_geometry() {
     let a180 = acc(180.0); // full lift down
     assert!((a180[0] + ld * q_over_beta * 1e-3).abs() < 1e-15);
     // Load: (q/beta) sqrt(1 + LD^2) / g0.
-    let g = aero::g_load(f64x4::splat(9.80665), f64x4::splat(0.75), 9.80665).to_array()[0];
+    let g = aero::g_load(F64v::splat(9.80665), F64v::splat(0.75), 9.80665).to_array()[0];
     assert!((g - 1.25).abs() < 1e-15);
 }
 
@@ -266,12 +269,12 @@ fn validation_rk4_is_fourth_order_on_a_kepler_orbit() {
         heating: HeatingModel::Fuhry,
     };
     let params = LaneParams {
-        inv_beta_m2_kg: f64x4::splat(1e-3),
-        lift_to_drag: f64x4::ZERO,
-        cos_bank: f64x4::ONE,
-        sin_bank: f64x4::ZERO,
-        density_scale: f64x4::ONE,
-        heat_coeff: f64x4::ZERO,
+        inv_beta_m2_kg: F64v::splat(1e-3),
+        lift_to_drag: F64v::ZERO,
+        cos_bank: F64v::ONE,
+        sin_bank: F64v::ZERO,
+        density_scale: F64v::ONE,
+        heat_coeff: F64v::ZERO,
     };
     let rp = 2.0 * p.radius_km;
     let ra = 3.0 * rp;
@@ -282,12 +285,12 @@ fn validation_rk4_is_fourth_order_on_a_kepler_orbit() {
         let mut y = State {
             r: V3::splat([rp, 0.0, 0.0]),
             v: V3::splat([0.0, vp, 0.0]),
-            heat_load_j_cm2: f64x4::ZERO,
+            heat_load_j_cm2: F64v::ZERO,
         };
         let n = (period / 2.0 / h).round() as usize;
         let hh = period / 2.0 / n as f64;
         for _ in 0..n {
-            y = rk4::step(&dy, &y, &params, f64x4::splat(hh));
+            y = rk4::step(&dy, &y, &params, F64v::splat(hh));
         }
         // After half a period the vehicle is at apoapsis: (-ra, 0, 0).
         let r = y.r.lane(0);
@@ -306,14 +309,14 @@ fn validation_rk4_is_fourth_order_on_a_kepler_orbit() {
 fn fly_actuator(from_deg: f64, to_deg: f64, via: Via, lim: BankLimits, dt: f64) -> (f64, f64, f64) {
     use aerocap_kernels::actuator::slew;
     let mut s = BankState {
-        bank_rad: f64x4::splat(from_deg.to_radians()),
-        rate_rad_s: f64x4::ZERO,
+        bank_rad: F64v::splat(from_deg.to_radians()),
+        rate_rad_s: F64v::ZERO,
     };
-    let target = f64x4::splat(to_deg.to_radians());
-    let via = f64x4::splat(via.code());
+    let target = F64v::splat(to_deg.to_radians());
+    let via = F64v::splat(via.code());
     let (mut t, mut worst, mut max_abs_rate) = (0.0, 0.0f64, 0.0f64);
     for _ in 0..100_000 {
-        let (n, _) = slew(s, target, via, f64x4::splat(dt), lim);
+        let (n, _) = slew(s, target, via, F64v::splat(dt), lim);
         let d = aerocap_kernels::actuator::wrap_pi(n.bank_rad - s.bank_rad).to_array()[0];
         worst = worst.max(d.abs());
         max_abs_rate = max_abs_rate.max(n.rate_rad_s.to_array()[0].abs());

@@ -161,8 +161,11 @@ def test_run_cases_from_polars():
 
 
 def test_ctrl_c_interrupts_a_long_run():
+    # Python's own Ctrl-C handler, explicitly: a shell's background job (nohup ... &) starts
+    # its children with SIGINT ignored, and then Python installs none.
     code = (
-        "import aerocap, sys\n"
+        "import aerocap, signal\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "print('started', flush=True)\n"
         "aerocap.montecarlo(10**8, 1)\n"
     )
@@ -172,7 +175,10 @@ def test_ctrl_c_interrupts_a_long_run():
     time.sleep(2.0)
     t0 = time.time()
     p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=60)
+    try:
+        _, err = p.communicate(timeout=60)
+    finally:
+        p.kill()
     assert p.returncode != 0
     assert "KeyboardInterrupt" in err, err
     print(f"interrupted {time.time() - t0:.2f} s after SIGINT")

@@ -24,14 +24,15 @@ pub fn command_line() -> String {
 /// The engine's throughput line, on stderr (stdout carries the result).
 pub fn print_stats(label: &str, st: &BatchStats) {
     eprintln!(
-        "{label}: {} case(s) in {:.3} s on {} thread(s) = {:.1} cases/s; {} lane-steps, lane utilisation {:.1} % ({} of 4 lanes per group)",
+        "{label}: {} case(s) in {:.3} s on {} thread(s) = {:.1} cases/s; {} lane-steps, lane utilisation {:.1} % ({} of {} lanes per group)",
         st.cases,
         st.wall_s,
         st.threads,
         st.cases_per_s(),
         st.lane_steps,
         100.0 * st.lane_utilization(),
-        st.lanes_per_group
+        st.lanes_per_group,
+        aerocap_kernels::LANES
     );
 }
 

@@ -14,7 +14,7 @@ use super::summary::{summarize, LaneEnd, LaneStatus};
 use super::CaseOutput;
 use crate::guidance::law::{LaneGuidance, LaneStart, Via};
 use aerocap_kernels::actuator::slew;
-use aerocap_kernels::{f64x4, rk4, AtmosphereModel, Dynamics, State, LANES};
+use aerocap_kernels::{rk4, AtmosphereModel, Dynamics, F64v, State, LANES};
 use glam::DVec3;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -168,7 +168,7 @@ impl Group {
         let active_flags = self.active_flags();
         let active = mask_of(active_flags);
         let lanes = &mut self.lanes;
-        let h = f64x4::splat(cfg.step_s).min(f64x4::splat(cfg.max_time_s) - lanes.t);
+        let h = F64v::splat(cfg.step_s).min(F64v::splat(cfg.max_time_s) - lanes.t);
         // Gauss-Markov density: advance by this step's path length, hold over the step.
         for (lane, slot) in self.slots.iter_mut().enumerate() {
             let Some(s) = slot.as_mut() else { continue };
@@ -198,19 +198,19 @@ impl Group {
         counters.group_derivative_evals += 4;
         lanes.accumulate(active, &d0);
 
-        let radius = f64x4::splat(cfg.planet.radius_km);
+        let radius = F64v::splat(cfg.planet.radius_km);
         let alt1 = y1.r.norm() - radius;
-        let crash = active & alt1.simd_le(f64x4::ZERO);
+        let crash = active & alt1.simd_le(F64v::ZERO);
         let inside = mask_of(lanes.inside);
         let exit = if ctx.detect_exit {
-            active & inside & !crash & alt1.simd_ge(f64x4::splat(ctx.iface))
+            active & inside & !crash & alt1.simd_ge(F64v::splat(ctx.iface))
         } else {
-            f64x4::ZERO
+            F64v::ZERO
         };
         let event = crash | exit;
         let mut t1 = lanes.t + h;
         if event.any() {
-            let target = crash.select(f64x4::ZERO, f64x4::splat(ctx.iface));
+            let target = crash.select(F64v::ZERO, F64v::splat(ctx.iface));
             let (ye, tau, evals) = events::locate(
                 dy,
                 &lanes.y,
@@ -234,11 +234,11 @@ impl Group {
             lanes.act.bank_rad = commit.select(a1.bank_rad, lanes.act.bank_rad);
             lanes.act.rate_rad_s = commit.select(a1.rate_rad_s, lanes.act.rate_rad_s);
         }
-        let time_up = lanes.t.simd_ge(f64x4::splat(cfg.max_time_s));
+        let time_up = lanes.t.simd_ge(F64v::splat(cfg.max_time_s));
         let ended = active & (event | time_up | failed);
 
         let alt_now = lanes.y.r.norm() - radius;
-        let below = alt_now.simd_lt(f64x4::splat(ctx.iface)).to_bitmask();
+        let below = alt_now.simd_lt(F64v::splat(ctx.iface)).to_bitmask();
         for lane in lanes_of(commit) {
             lanes.inside[lane] |= below & (1 << lane) != 0;
         }
@@ -340,12 +340,12 @@ impl Group {
 
 /// The masks of one step's outcome.
 struct Events {
-    commit: f64x4,
-    ended: f64x4,
-    failed: f64x4,
-    crash: f64x4,
-    exit: f64x4,
-    h: f64x4,
+    commit: F64v,
+    ended: F64v,
+    failed: F64v,
+    crash: F64v,
+    exit: F64v,
+    h: F64v,
 }
 
 /// Fly every case of `cases` to its end; results in input order.

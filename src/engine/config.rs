@@ -183,7 +183,10 @@ impl RunConfig {
             step_s: s.sim.step_s,
             max_time_s: s.sim.max_time_s,
             stop_at_exit: s.sim.stop_at_exit,
-            lanes_per_group: s.sim.lanes_per_group as usize,
+            lanes_per_group: match s.sim.lanes_per_group as usize {
+                0 => aerocap_kernels::LANES,
+                n => n,
+            },
             threads: s.sim.threads as usize,
             target_apoapsis_altitude_km: s.target.apoapsis_altitude_km,
             target_periapsis_altitude_km: s.target.periapsis_altitude_km,

@@ -6,7 +6,7 @@
 //! A lane stops iterating as soon as it converges, and a converged lane is never touched
 //! again, so its event time depends on its own values only (lane invariance).
 
-use aerocap_kernels::{f64x4, rk4, DensityModel, Dynamics, LaneParams, State};
+use aerocap_kernels::{rk4, DensityModel, Dynamics, F64v, LaneParams, State};
 
 /// Altitude tolerance at the event, km (1 cm; far below any reported digit).
 pub const EVENT_ALTITUDE_TOL_KM: f64 = 1e-5;
@@ -16,8 +16,8 @@ pub const EVENT_TIME_TOL_S: f64 = 1e-9;
 pub const EVENT_MAX_ITER: usize = 60;
 
 #[inline(always)]
-fn altitude(dy: &Dynamics<'_, impl DensityModel>, s: &State) -> f64x4 {
-    s.r.norm() - f64x4::splat(dy.planet.radius_km)
+fn altitude(dy: &Dynamics<'_, impl DensityModel>, s: &State) -> F64v {
+    s.r.norm() - F64v::splat(dy.planet.radius_km)
 }
 
 /// For lanes in `mask`, find tau in (0, h] where altitude = `target_km`, given the step start
@@ -29,18 +29,18 @@ pub fn locate<A: DensityModel>(
     dy: &Dynamics<'_, A>,
     y0: &State,
     p: &LaneParams,
-    h: f64x4,
-    target_km: f64x4,
-    g0: f64x4,
-    g1: f64x4,
-    mask: f64x4,
-) -> (State, f64x4, u64) {
-    let (mut a, mut ga) = (f64x4::ZERO, g0);
+    h: F64v,
+    target_km: F64v,
+    g0: F64v,
+    g1: F64v,
+    mask: F64v,
+) -> (State, F64v, u64) {
+    let (mut a, mut ga) = (F64v::ZERO, g0);
     let (mut b, mut gb) = (h, g1);
     let mut tau = h;
     let mut y_ev = *y0;
-    let tol_alt = f64x4::splat(EVENT_ALTITUDE_TOL_KM);
-    let tol_t = f64x4::splat(EVENT_TIME_TOL_S);
+    let tol_alt = F64v::splat(EVENT_ALTITUDE_TOL_KM);
+    let tol_t = F64v::splat(EVENT_TIME_TOL_S);
     // A lane whose full step lands on the target already is done.
     let mut done = !mask | gb.abs().simd_lt(tol_alt);
     let mut evals = 0;
@@ -54,8 +54,8 @@ pub fn locate<A: DensityModel>(
         }
         let denom = gb - ga;
         let secant = b - gb * (b - a) / denom;
-        let mid = (a + b) * f64x4::HALF;
-        let ok = denom.simd_ne(f64x4::ZERO) & secant.is_finite();
+        let mid = (a + b) * F64v::HALF;
+        let ok = denom.simd_ne(F64v::ZERO) & secant.is_finite();
         let c = ok.select(secant, mid);
         let c = done.select(tau, c);
         let yc = rk4::step(dy, y0, p, c);
@@ -67,9 +67,9 @@ pub fn locate<A: DensityModel>(
         let conv = upd & (gc.abs().simd_lt(tol_alt) | (b - a).abs().simd_lt(tol_t));
         // Illinois update of the bracket, for lanes still iterating.
         let go = upd & !conv;
-        let flip = (gc * gb).simd_lt(f64x4::ZERO);
+        let flip = (gc * gb).simd_lt(F64v::ZERO);
         let na = flip.select(b, a);
-        let nga = flip.select(gb, ga * f64x4::HALF);
+        let nga = flip.select(gb, ga * F64v::HALF);
         a = go.select(na, a);
         ga = go.select(nga, ga);
         b = go.select(c, b);

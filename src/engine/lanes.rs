@@ -5,29 +5,29 @@ use super::config::{RunConfig, G0_M_S2};
 use super::record::LaneSample;
 use crate::guidance::law::{Nav, Telemetry, Via};
 use aerocap_kernels::{
-    aero, f64x4, BankState, DensityModel, Diagnostics, Dynamics, LaneParams, State, LANES, V3,
+    aero, BankState, DensityModel, Diagnostics, Dynamics, F64v, LaneParams, State, LANES, V3,
 };
 use glam::DVec3;
 
 #[inline]
-pub(crate) fn set(v: &mut f64x4, lane: usize, x: f64) {
+pub(crate) fn set(v: &mut F64v, lane: usize, x: f64) {
     let mut a = v.to_array();
     a[lane] = x;
-    *v = f64x4::new(a);
+    *v = F64v::new(a);
 }
 
 #[inline]
-pub(crate) fn get(v: f64x4, lane: usize) -> f64 {
+pub(crate) fn get(v: F64v, lane: usize) -> f64 {
     v.to_array()[lane]
 }
 
 pub(crate) const ALL_BITS: f64 = f64::from_bits(u64::MAX);
 
-pub(crate) fn mask_of(flags: [bool; LANES]) -> f64x4 {
-    f64x4::new(flags.map(|f| if f { ALL_BITS } else { 0.0 }))
+pub(crate) fn mask_of(flags: [bool; LANES]) -> F64v {
+    F64v::new(flags.map(|f| if f { ALL_BITS } else { 0.0 }))
 }
 
-pub(crate) fn lanes_of(mask: f64x4) -> impl Iterator<Item = usize> {
+pub(crate) fn lanes_of(mask: F64v) -> impl Iterator<Item = usize> {
     let bits = mask.to_bitmask();
     (0..LANES).filter(move |i| bits & (1 << i) != 0)
 }
@@ -36,17 +36,17 @@ pub(crate) fn lanes_of(mask: f64x4) -> impl Iterator<Item = usize> {
 pub(crate) struct Lanes {
     pub y: State,
     pub p: LaneParams,
-    pub t: f64x4,
+    pub t: F64v,
     pub inside: [bool; LANES],
-    pub min_alt: f64x4,
-    pub peak_g: f64x4,
-    pub peak_heat: f64x4,
-    pub peak_q: f64x4,
+    pub min_alt: F64v,
+    pub peak_g: F64v,
+    pub peak_heat: F64v,
+    pub peak_q: F64v,
     /// Actuator: the bank flown, its rate, the command it follows and the way it moves there
     /// ([`Via::code`]).
     pub act: BankState,
-    pub bank_cmd: f64x4,
-    pub via: f64x4,
+    pub bank_cmd: F64v,
+    pub via: F64v,
 }
 
 impl Lanes {
@@ -58,28 +58,28 @@ impl Lanes {
             y: State {
                 r: V3::splat([r, 0.0, 0.0]),
                 v: V3::splat([0.0, v, 0.0]),
-                heat_load_j_cm2: f64x4::ZERO,
+                heat_load_j_cm2: F64v::ZERO,
             },
             p: LaneParams {
-                inv_beta_m2_kg: f64x4::splat(1e-3),
-                lift_to_drag: f64x4::ZERO,
-                cos_bank: f64x4::ONE,
-                sin_bank: f64x4::ZERO,
-                density_scale: f64x4::ONE,
-                heat_coeff: f64x4::ZERO,
+                inv_beta_m2_kg: F64v::splat(1e-3),
+                lift_to_drag: F64v::ZERO,
+                cos_bank: F64v::ONE,
+                sin_bank: F64v::ZERO,
+                density_scale: F64v::ONE,
+                heat_coeff: F64v::ZERO,
             },
-            t: f64x4::ZERO,
+            t: F64v::ZERO,
             inside: [false; LANES],
-            min_alt: f64x4::ZERO,
-            peak_g: f64x4::ZERO,
-            peak_heat: f64x4::ZERO,
-            peak_q: f64x4::ZERO,
+            min_alt: F64v::ZERO,
+            peak_g: F64v::ZERO,
+            peak_heat: F64v::ZERO,
+            peak_q: F64v::ZERO,
             act: BankState {
-                bank_rad: f64x4::ZERO,
-                rate_rad_s: f64x4::ZERO,
+                bank_rad: F64v::ZERO,
+                rate_rad_s: F64v::ZERO,
             },
-            bank_cmd: f64x4::ZERO,
-            via: f64x4::ZERO,
+            bank_cmd: F64v::ZERO,
+            via: F64v::ZERO,
         }
     }
 
@@ -139,7 +139,7 @@ impl Lanes {
 
     /// Fold the flight quantities `d` of the current states into the peaks (masked).
     #[inline(always)]
-    pub fn accumulate(&mut self, m: f64x4, d: &Diagnostics) {
+    pub fn accumulate(&mut self, m: F64v, d: &Diagnostics) {
         let g = aero::g_load(d.drag_accel_m_s2, self.p.lift_to_drag, G0_M_S2);
         self.min_alt = m.select(self.min_alt.min(d.altitude_km), self.min_alt);
         self.peak_g = m.select(self.peak_g.max(g), self.peak_g);

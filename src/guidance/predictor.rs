@@ -20,7 +20,7 @@
 use crate::scenario::rules::{check_table, Rule};
 use crate::scenario::{from_table, ScenarioError};
 use aerocap_kernels::actuator::{slew, BankLimits, BankState, Via};
-use aerocap_kernels::{f64x4, rk4, rk45, DensityModel, Dynamics, LaneParams, State, LANES, V3};
+use aerocap_kernels::{rk4, rk45, DensityModel, Dynamics, F64v, LaneParams, State, LANES, V3};
 use serde::Deserialize;
 use std::collections::VecDeque;
 
@@ -35,6 +35,10 @@ pub struct PredictorSettings {
     pub actuator_step_s: f64,
     /// Adaptive Dormand-Prince 5(4) when set (else fixed-step RK4).
     pub adaptive: Option<Adaptive>,
+    /// Fixed step only: where the guidance model's density is below `thin_density_kg_m3`,
+    /// steps of `thin_step_s` (0 density: off).
+    pub thin_density_kg_m3: f64,
+    pub thin_step_s: f64,
 }
 
 /// Error control of the adaptive predictor: a step is accepted when its estimated local
@@ -57,6 +61,8 @@ pub struct PredictorTable {
     /// error per step (km/s) and 1000 s times it as the position error (km).
     pub tolerance_km_s: f64,
     pub max_step_s: f64,
+    pub thin_density_kg_m3: f64,
+    pub thin_step_s: f64,
 }
 
 /// One range per key of the predictor sub-table.
@@ -66,6 +72,8 @@ pub const PREDICTOR_RULES: &[Rule] = &[
     Rule::closed("actuator_step_s", 1e-3, 60.0, "s"),
     Rule::closed("tolerance_km_s", 0.0, 1e-3, "km/s (0 = fixed step)"),
     Rule::closed("max_step_s", 1e-3, 600.0, "s"),
+    Rule::closed("thin_density_kg_m3", 0.0, 1.0, "kg/m^3 (0 = off)"),
+    Rule::closed("thin_step_s", 1e-3, 600.0, "s"),
 ];
 
 /// Position tolerance per unit velocity tolerance, s: an error of 1 mm/s for 1000 s.
@@ -105,8 +113,30 @@ impl PredictorTable {
                 position_tolerance_km: self.tolerance_km_s * POSITION_PER_VELOCITY_TOLERANCE_S,
                 max_step_s: self.max_step_s,
             }),
+            thin_density_kg_m3: self.thin_density_kg_m3,
+            thin_step_s: self.thin_step_s,
         }
     }
+}
+
+/// Radius above which the nominal model's density stays below `rho_kg_m3`, km (bisection to
+/// 1 m; density falls with altitude): +inf when off or never reached below the interface.
+fn thin_radius_km<A: DensityModel>(dy: &Dynamics<'_, A>, rho_kg_m3: f64) -> f64 {
+    let top = dy.atmosphere.interface_altitude_km();
+    let rho = |h: f64| dy.atmosphere.density_kg_m3(F64v::splat(h)).to_array()[0];
+    if rho_kg_m3 <= 0.0 || rho(top) >= rho_kg_m3 {
+        return f64::INFINITY;
+    }
+    let (mut lo, mut hi) = (0.0, top);
+    while hi - lo > 1e-3 {
+        let mid = 0.5 * (lo + hi);
+        if rho(mid) < rho_kg_m3 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    dy.planet.radius_km + hi
 }
 
 /// Step-size control: the standard safety factor and growth limits (Hairer, Norsett &
@@ -209,34 +239,34 @@ pub struct PredictorCounters {
 struct Lanes {
     y: State,
     p: LaneParams,
-    t: f64x4,
+    t: F64v,
     /// Next adaptive step, s.
-    h: f64x4,
+    h: F64v,
     act: BankState,
-    first: f64x4,
-    second: f64x4,
-    switch: f64x4,
-    via: f64x4,
+    first: F64v,
+    second: F64v,
+    switch: F64v,
+    via: F64v,
     /// Scalar cos / sin of the profile's banks (ideal actuator: the bits of the truth's).
-    first_cs: (f64x4, f64x4),
-    second_cs: (f64x4, f64x4),
+    first_cs: (F64v, F64v),
+    second_cs: (F64v, F64v),
 }
 
 #[inline]
-fn put(v: &mut f64x4, lane: usize, x: f64) {
+fn put(v: &mut F64v, lane: usize, x: f64) {
     let mut a = v.to_array();
     a[lane] = x;
-    *v = f64x4::new(a);
+    *v = F64v::new(a);
 }
 
-fn mask_of(flags: [bool; LANES]) -> f64x4 {
+fn mask_of(flags: [bool; LANES]) -> F64v {
     let ones = f64::from_bits(u64::MAX);
-    f64x4::new(flags.map(|f| if f { ones } else { 0.0 }))
+    F64v::new(flags.map(|f| if f { ones } else { 0.0 }))
 }
 
 impl Lanes {
     fn idle() -> Lanes {
-        let z = f64x4::ZERO;
+        let z = F64v::ZERO;
         Lanes {
             // A benign parked state (far outside the atmosphere) keeps idle slots finite.
             y: State {
@@ -245,25 +275,25 @@ impl Lanes {
                 heat_load_j_cm2: z,
             },
             p: LaneParams {
-                inv_beta_m2_kg: f64x4::splat(1e-3),
+                inv_beta_m2_kg: F64v::splat(1e-3),
                 lift_to_drag: z,
-                cos_bank: f64x4::ONE,
+                cos_bank: F64v::ONE,
                 sin_bank: z,
                 density_scale: z,
                 heat_coeff: z,
             },
             t: z,
-            h: f64x4::ONE,
+            h: F64v::ONE,
             act: BankState {
                 bank_rad: z,
                 rate_rad_s: z,
             },
             first: z,
             second: z,
-            switch: f64x4::splat(f64::INFINITY),
+            switch: F64v::splat(f64::INFINITY),
             via: z,
-            first_cs: (f64x4::ONE, z),
-            second_cs: (f64x4::ONE, z),
+            first_cs: (F64v::ONE, z),
+            second_cs: (F64v::ONE, z),
         }
     }
 
@@ -316,12 +346,13 @@ pub fn serve<A: DensityModel, T: Copy>(
     counters: &mut PredictorCounters,
 ) {
     let k = lanes.clamp(1, LANES);
-    let mu = f64x4::splat(dy.planet.mu_km3_s2);
-    let radius = f64x4::splat(dy.planet.radius_km);
+    let mu = F64v::splat(dy.planet.mu_km3_s2);
+    let radius = F64v::splat(dy.planet.radius_km);
     let r_iface = dy.planet.radius_km + dy.atmosphere.interface_altitude_km();
-    let e_floor = f64x4::splat(-dy.planet.mu_km3_s2 / r_iface);
-    let iface = f64x4::splat(r_iface);
-    let t_max = f64x4::splat(settings.max_time_s);
+    let e_floor = F64v::splat(-dy.planet.mu_km3_s2 / r_iface);
+    let iface = F64v::splat(r_iface);
+    let t_max = F64v::splat(settings.max_time_s);
+    let thin = F64v::splat(thin_radius_km(dy, settings.thin_density_kg_m3));
     let mut v = Lanes::idle();
     let mut token: [Option<T>; LANES] = [None; LANES];
     let mut steps = [0u64; LANES];
@@ -340,16 +371,16 @@ pub fn serve<A: DensityModel, T: Copy>(
             return;
         }
         let active = mask_of(active_flags);
-        let adv = advance(dy, settings, limits, &mut v, active);
+        let adv = advance(dy, settings, limits, &mut v, active, thin);
         counters.group_steps += 1;
 
         let (y1, t1, accepted) = (adv.y, adv.t, active & adv.accepted);
         let r = y1.r.norm();
         let v2 = y1.v.norm2();
         let rdot = y1.r.dot(y1.v);
-        let energy = f64x4::HALF * v2 - mu / r;
-        let exited = accepted & r.simd_ge(iface) & rdot.simd_gt(f64x4::ZERO);
-        let crashed = accepted & (r - radius).simd_le(f64x4::ZERO);
+        let energy = F64v::HALF * v2 - mu / r;
+        let exited = accepted & r.simd_ge(iface) & rdot.simd_gt(F64v::ZERO);
+        let crashed = accepted & (r - radius).simd_le(F64v::ZERO);
         let trapped = accepted & energy.simd_lt(e_floor);
         let timed = accepted & t1.simd_ge(t_max);
         v.y = State::select(accepted, &y1, &v.y);
@@ -417,9 +448,9 @@ pub fn serve<A: DensityModel, T: Copy>(
 /// One attempted step of every slot.
 struct Advanced {
     y: State,
-    t: f64x4,
+    t: F64v,
     /// Lanes whose step is accepted (always all, fixed step).
-    accepted: f64x4,
+    accepted: F64v,
 }
 
 /// The bank each slot flies over its step (profile, actuator) and one step: fixed RK4, or a
@@ -430,23 +461,27 @@ fn advance<A: DensityModel>(
     settings: &PredictorSettings,
     limits: BankLimits,
     v: &mut Lanes,
-    active: f64x4,
+    active: F64v,
+    thin_radius_km: F64v,
 ) -> Advanced {
     let ideal = limits.is_ideal();
     let mut h = match settings.adaptive {
-        None => f64x4::splat(settings.step_s),
-        Some(a) => v.h.min(f64x4::splat(a.max_step_s)),
+        None => v.y.r.norm().simd_ge(thin_radius_km).select(
+            F64v::splat(settings.thin_step_s),
+            F64v::splat(settings.step_s),
+        ),
+        Some(a) => v.h.min(F64v::splat(a.max_step_s)),
     };
     let before = v.t.simd_lt(v.switch);
     let target = before.select(v.first, v.second);
     if !ideal {
-        let moving = (v.act.bank_rad - target).abs().simd_gt(f64x4::splat(1e-9))
-            | v.act.rate_rad_s.simd_ne(f64x4::ZERO);
-        h = moving.select(h.min(f64x4::splat(settings.actuator_step_s)), h);
+        let moving = (v.act.bank_rad - target).abs().simd_gt(F64v::splat(1e-9))
+            | v.act.rate_rad_s.simd_ne(F64v::ZERO);
+        h = moving.select(h.min(F64v::splat(settings.actuator_step_s)), h);
     }
     // A step that would cross the profile switch ends on it.
     let to_switch = v.switch - v.t;
-    let cut = to_switch.simd_gt(f64x4::ZERO) & to_switch.simd_lt(h);
+    let cut = to_switch.simd_gt(F64v::ZERO) & to_switch.simd_lt(h);
     let h = cut.select(to_switch, h);
     let mut act1 = v.act;
     if ideal {
@@ -463,20 +498,20 @@ fn advance<A: DensityModel>(
     let (y1, accepted) = match settings.adaptive {
         None => (
             rk4::step(dy, &v.y, &v.p, h),
-            f64x4::splat(f64::from_bits(u64::MAX)),
+            F64v::splat(f64::from_bits(u64::MAX)),
         ),
         Some(a) => {
             let k1 = dy.derivative(&v.y, &v.p);
             let (y5, er, ev, _) = rk45::step(dy, &v.y, &k1, &v.p, h);
-            let err = (er / f64x4::splat(a.position_tolerance_km))
-                .max(ev / f64x4::splat(a.velocity_tolerance_km_s));
-            let ok = err.simd_le(f64x4::ONE) | h.simd_le(f64x4::splat(MIN_STEP_S));
+            let err = (er / F64v::splat(a.position_tolerance_km))
+                .max(ev / F64v::splat(a.velocity_tolerance_km_s));
+            let ok = err.simd_le(F64v::ONE) | h.simd_le(F64v::splat(MIN_STEP_S));
             // h_next = h * clamp(0.9 err^(-1/5), 0.2, 4); a finite guard for err = 0.
-            let fac = (f64x4::splat(SAFETY)
-                * err.max(f64x4::splat(1e-12)).powf_simd(f64x4::splat(-0.2)))
-            .max(f64x4::splat(SHRINK_MIN))
-            .min(f64x4::splat(GROW_MAX));
-            let next = (h * fac).max(f64x4::splat(MIN_STEP_S));
+            let fac = (F64v::splat(SAFETY)
+                * err.max(F64v::splat(1e-12)).powf_simd(F64v::splat(-0.2)))
+            .max(F64v::splat(SHRINK_MIN))
+            .min(F64v::splat(GROW_MAX));
+            let next = (h * fac).max(F64v::splat(MIN_STEP_S));
             // After an accepted cut step the next one starts from the step size the control
             // wanted before the cut.
             let grown = (cut & ok).select(v.h.max(next), next);
@@ -497,17 +532,17 @@ fn advance<A: DensityModel>(
 
 /// Two-body apoapsis and periapsis altitudes and the unit orbit normal of the states `y`:
 /// a = -mu / 2E, e^2 = 1 - h^2 / (mu a), ra = a (1 + e); hyperbolic: ra = +inf.
-fn exit_orbit(y: &State, mu: f64x4, radius: f64x4, energy: f64x4) -> (f64x4, f64x4, V3) {
+fn exit_orbit(y: &State, mu: F64v, radius: F64v, energy: F64v) -> (F64v, F64v, V3) {
     let hv = y.r.cross(y.v);
     let hh = hv.norm2();
-    let a = -mu / (f64x4::splat(2.0) * energy);
-    let e = (f64x4::ONE - hh / (mu * a)).max(f64x4::ZERO).sqrt();
-    let ra = a * (f64x4::ONE + e) - radius;
-    let hyperbolic = energy.simd_ge(f64x4::ZERO);
-    let ra = hyperbolic.select(f64x4::splat(f64::INFINITY), ra);
+    let a = -mu / (F64v::splat(2.0) * energy);
+    let e = (F64v::ONE - hh / (mu * a)).max(F64v::ZERO).sqrt();
+    let ra = a * (F64v::ONE + e) - radius;
+    let hyperbolic = energy.simd_ge(F64v::ZERO);
+    let ra = hyperbolic.select(F64v::splat(f64::INFINITY), ra);
     // rp = h^2 / (mu (1 + e)) holds for every conic.
-    let rp = hh / (mu * (f64x4::ONE + e)) - radius;
-    let n = hv.scale(f64x4::ONE / hh.sqrt().max(f64x4::splat(1e-300)));
+    let rp = hh / (mu * (F64v::ONE + e)) - radius;
+    let n = hv.scale(F64v::ONE / hh.sqrt().max(F64v::splat(1e-300)));
     (ra, rp, n)
 }
 

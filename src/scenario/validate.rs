@@ -323,11 +323,14 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
             "at least sim.max_time_s / 1e8",
         ));
     }
-    if !(1..=4).contains(&m.lanes_per_group) {
+    if m.lanes_per_group as usize > aerocap_kernels::LANES {
         return Err(ScenarioError::range(
             "sim.lanes_per_group",
             m.lanes_per_group,
-            "1 to 4",
+            &format!(
+                "0 (all) to {} (the SIMD width of this build)",
+                aerocap_kernels::LANES
+            ),
         ));
     }
     if m.threads > 1024 {

@@ -64,10 +64,10 @@ fn validation_bad_inputs_are_named() {
             "at most sim.max_time_s",
         ),
         (
-            &["sim.lanes_per_group=5"],
+            &["sim.lanes_per_group=9"],
             None,
             "sim.lanes_per_group",
-            "1 to 4",
+            "the SIMD width of this build",
         ),
         (&["entry.heading_deg=inf"], None, "entry.heading_deg", "inf"),
         (

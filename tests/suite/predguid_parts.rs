@@ -152,6 +152,8 @@ fn validation_predictor_matches_the_truth_integration() {
             max_time_s: 1500.0,
             actuator_step_s: 0.5,
             adaptive: None,
+            thin_density_kg_m3: 0.0, // the fixed step everywhere
+            thin_step_s: 1.0,
         };
         predict_all(&dy, &set, BankLimits::IDEAL, 4, &[job]).0[0]
     };

@@ -32,19 +32,21 @@ const PIN_MIN: f64 = 14.5558886548406;
 #[test]
 fn regression_default_scenario_predguid() {
     // The embedded default (PredGuid), pinned: any change to guidance logic or constants shows.
+    // Re-pinned with the predictor's 12 s steps below 3e-6 kg/m^3 (issue 10): 494.77 ->
+    // 495.46 km, exit 647.76 -> 647.46 s, 7,595 -> 5,173 predictor steps.
     let s = run(&scenario(&[]), false).summary;
     assert_eq!(s.outcome, aerocap::engine::Outcome::TargetMatch);
     pin(
         "apoapsis_altitude_km",
         s.apoapsis_altitude_km.unwrap(),
-        494.7681245483591,
+        495.45912394827656,
     );
-    pin("exit_time_s", s.exit_time_s.unwrap(), 647.7637726633768);
+    pin("exit_time_s", s.exit_time_s.unwrap(), 647.4624668914405);
     pin("peak_g_load", s.peak_g_load, 4.72604425528889);
-    pin("heat_load_kj_cm2", s.heat_load_kj_cm2, 15.192393783314243);
+    pin("heat_load_kj_cm2", s.heat_load_kj_cm2, 15.191344303518962);
     assert_eq!(s.phase_change_time_s, Some(281.0));
     assert_eq!(
         (s.bank_reversals, s.guidance_predictions, s.predictor_steps),
-        (3, 106, 7595)
+        (3, 106, 5173)
     );
 }

@@ -97,6 +97,8 @@ fn check_law(law: &str, bound_km: f64) {
         max_time_s: settings.max_time_s,
         actuator_step_s: reference_step_s,
         adaptive: None,
+        thin_density_kg_m3: 0.0, // the fixed step everywhere
+        thin_step_s: 1.0,
     };
     let (reference, rc) = predict_all(&dy, &fine, limits, 4, &js);
     let half = PredictorSettings {

@@ -4,7 +4,7 @@
 //! sign recovery of the 50-131.1 km band.
 
 use super::{AtmosphereError, DensityModel};
-use wide::f64x4;
+use crate::F64v;
 
 /// One altitude band, valid from `min_altitude_km` up to the next band.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -89,24 +89,24 @@ impl Cospar {
 
 impl DensityModel for Cospar {
     #[inline(always)]
-    fn density_kg_m3(&self, h: f64x4) -> f64x4 {
+    fn density_kg_m3(&self, h: F64v) -> F64v {
         // Pick each lane's band coefficients with masks, then evaluate one exponential.
         let b0 = &self.bands[0];
-        let mut h0 = f64x4::splat(b0.reference_altitude_km);
-        let mut rho0 = f64x4::splat(b0.reference_density_kg_m3);
-        let mut c = b0.scale_height_coeffs.map(f64x4::splat);
+        let mut h0 = F64v::splat(b0.reference_altitude_km);
+        let mut rho0 = F64v::splat(b0.reference_density_kg_m3);
+        let mut c = b0.scale_height_coeffs.map(F64v::splat);
         for b in &self.bands[1..] {
-            let m = h.simd_ge(f64x4::splat(b.min_altitude_km));
-            h0 = m.select(f64x4::splat(b.reference_altitude_km), h0);
-            rho0 = m.select(f64x4::splat(b.reference_density_kg_m3), rho0);
+            let m = h.simd_ge(F64v::splat(b.min_altitude_km));
+            h0 = m.select(F64v::splat(b.reference_altitude_km), h0);
+            rho0 = m.select(F64v::splat(b.reference_density_kg_m3), rho0);
             for (ck, bk) in c.iter_mut().zip(b.scale_height_coeffs) {
-                *ck = m.select(f64x4::splat(bk), *ck);
+                *ck = m.select(F64v::splat(bk), *ck);
             }
         }
         let hs = h.mul_add(h.mul_add(h.mul_add(c[3], c[2]), c[1]), c[0]);
         let rho = rho0 * (-(h - h0) / hs).exp();
-        let above = h.simd_gt(f64x4::splat(self.interface_altitude_km));
-        above.select(f64x4::ZERO, rho)
+        let above = h.simd_gt(F64v::splat(self.interface_altitude_km));
+        above.select(F64v::ZERO, rho)
     }
 
     fn interface_altitude_km(&self) -> f64 {

@@ -34,17 +34,17 @@ pub enum AtmosphereError {
     LengthMismatch,
 }
 
-use wide::f64x4;
+use crate::F64v;
 
 /// What the dynamics need from an atmosphere.
 pub trait DensityModel: Send + Sync {
     /// Density for four altitudes at once; zero above [`Self::interface_altitude_km`].
-    fn density_kg_m3(&self, altitude_km: f64x4) -> f64x4;
+    fn density_kg_m3(&self, altitude_km: F64v) -> F64v;
     /// Top of the sensible atmosphere: entry interface and exit event altitude.
     fn interface_altitude_km(&self) -> f64;
     /// Scalar density, for output and tests (lane 0 of the vector call, same bits).
     fn density_scalar_kg_m3(&self, altitude_km: f64) -> f64 {
-        self.density_kg_m3(f64x4::splat(altitude_km)).to_array()[0]
+        self.density_kg_m3(F64v::splat(altitude_km)).to_array()[0]
     }
 }
 
@@ -57,7 +57,7 @@ pub enum AtmosphereModel {
 
 impl DensityModel for AtmosphereModel {
     #[inline(always)]
-    fn density_kg_m3(&self, altitude_km: f64x4) -> f64x4 {
+    fn density_kg_m3(&self, altitude_km: F64v) -> F64v {
         match self {
             AtmosphereModel::Cospar(m) => m.density_kg_m3(altitude_km),
             AtmosphereModel::Table(m) => m.density_kg_m3(altitude_km),

@@ -4,7 +4,7 @@
 //! interface the end segments are extrapolated; above the interface density is zero.
 
 use super::{AtmosphereError as TableError, DensityModel};
-use wide::f64x4;
+use crate::F64v;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct TabulatedAtmosphere {
@@ -95,9 +95,9 @@ impl TabulatedAtmosphere {
 
 impl DensityModel for TabulatedAtmosphere {
     #[inline]
-    fn density_kg_m3(&self, h: f64x4) -> f64x4 {
+    fn density_kg_m3(&self, h: F64v) -> F64v {
         // Table look-up is a gather: done lane by lane, each lane independent.
-        f64x4::new(h.to_array().map(|hi| self.density_at(hi)))
+        F64v::new(h.to_array().map(|hi| self.density_at(hi)))
     }
     fn interface_altitude_km(&self) -> f64 {
         self.interface_altitude_km
