@@ -9,6 +9,8 @@ mod campaigns;
 mod cli;
 #[path = "suite/common.rs"]
 mod common;
+#[path = "suite/end_states.rs"]
+mod end_states;
 #[path = "suite/fnpag_modes.rs"]
 mod fnpag_modes;
 #[path = "suite/inputs.rs"]

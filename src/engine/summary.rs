@@ -2,6 +2,7 @@
 
 use super::config::RunConfig;
 use crate::orbit::{post_capture_dv, Elements};
+use aerocap_kernels::DensityModel;
 use glam::DVec3;
 use serde::Serialize;
 
@@ -16,6 +17,8 @@ pub enum Outcome {
     Burnout,
     /// The lane went non-finite (numerical failure); see `failure_reason`.
     Failed,
+    /// Still inside the atmosphere at `sim.max_time_s`: not captured, no orbit, no delta-V.
+    TimeLimit,
 }
 
 impl Outcome {
@@ -28,9 +31,10 @@ impl Outcome {
             Outcome::MaxHeatFlux => "max_heat_flux",
             Outcome::Burnout => "burnout",
             Outcome::Failed => "failed",
+            Outcome::TimeLimit => "time_limit",
         }
     }
-    pub const ALL: [Outcome; 7] = [
+    pub const ALL: [Outcome; 8] = [
         Outcome::TargetMatch,
         Outcome::TargetMiss,
         Outcome::Crash,
@@ -38,6 +42,7 @@ impl Outcome {
         Outcome::MaxHeatFlux,
         Outcome::Burnout,
         Outcome::Failed,
+        Outcome::TimeLimit,
     ];
 }
 
@@ -159,7 +164,14 @@ pub(crate) fn summarize(cfg: &RunConfig, end: LaneEnd) -> Summary {
             return s;
         }
         LaneStatus::Exited => s.exit_time_s = Some(end.t_s),
-        LaneStatus::TimeLimit => {}
+        LaneStatus::TimeLimit => {
+            // Inside the atmosphere the osculating orbit is not the one the vehicle gets.
+            let altitude_km = DVec3::from(end.r).length() - radius;
+            if cfg.atmosphere_enabled && altitude_km < cfg.atmosphere.interface_altitude_km() {
+                s.outcome = Outcome::TimeLimit;
+                return s;
+            }
+        }
     }
     let el = Elements::from_rv(mu, DVec3::from(end.r), DVec3::from(end.v));
     let inc_deg = el.inclination_rad.to_degrees();

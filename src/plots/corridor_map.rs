@@ -17,6 +17,7 @@ pub fn outcome_color(o: Outcome) -> RGBColor {
         Outcome::MaxHeatFlux => RGBColor(245, 150, 30),
         Outcome::Burnout => RGBColor(150, 80, 180),
         Outcome::Failed => RGBColor(255, 0, 255),
+        Outcome::TimeLimit => RGBColor(120, 120, 120),
     }
 }
 

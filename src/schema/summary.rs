@@ -19,7 +19,7 @@ macro_rules! val {
 }
 
 pub const SUMMARY: &[Field<Summary>] = &[
-    Field::string("outcome", "target_match, target_miss, crash, structure_failure, max_heat_flux, burnout, failed (thesis 4.4 order)", |s: &Summary| s.outcome.as_str().to_string()),
+    Field::string("outcome", "target_match, target_miss, crash, structure_failure, max_heat_flux, burnout (thesis 4.4 order), failed (non-finite), time_limit (still in the atmosphere at sim.max_time_s: not captured, no orbit, no delta-V)", |s: &Summary| s.outcome.as_str().to_string()),
     Field::boolean("captured", "elliptic orbit after the pass", |s: &Summary| s.captured),
     opt!(apoapsis_altitude_km, "km", "two-body orbit at exit (null: not captured / crash)"),
     opt!(periapsis_altitude_km, "km", "two-body orbit at exit (null: not captured / crash)"),

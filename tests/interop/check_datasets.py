@@ -35,7 +35,7 @@ with tempfile.TemporaryDirectory() as d:
                        ("peak_g_load", "float64"), ("bank_reversals", "uint64")]:
         check(f"corridor column {col} is {dtype}", col in df and str(df[col].dtype) == dtype, str(df[col].dtype) if col in df else "missing")
     check("corridor column outcome is a string column", str(cases.schema.field("outcome").type) in ("string", "large_string"), cases.schema.field("outcome").type)
-    check("corridor outcomes are known classes", set(df.outcome) <= {"target_match", "target_miss", "crash", "structure_failure", "max_heat_flux", "burnout", "failed"}, set(df.outcome))
+    check("corridor outcomes are known classes", set(df.outcome) <= {"target_match", "target_miss", "crash", "structure_failure", "max_heat_flux", "burnout", "failed", "time_limit"}, set(df.outcome))
     md = pq.ParquetFile(d / "corr" / "cases.parquet").metadata.metadata or {}
     check("Arrow schema carries the same metadata", (cases.schema.metadata or {}).get(b"aerocap.version") == md.get(b"aerocap.version"))
     check("corridor metadata has the scenario", b"aerocap.scenario_toml" in md and b"[entry]" in md.get(b"aerocap.scenario_toml", b""))
