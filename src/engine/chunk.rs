@@ -19,8 +19,10 @@ use glam::DVec3;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Lane groups flown together in one chunk (`LANES` cases each): enough lanes at a pass to
-/// fill the predictor's vectors. Any value gives the same bits (lanes never mix).
-pub const GROUPS_PER_CHUNK: usize = 8;
+/// fill the predictor's vectors. Any value gives the same bits (lanes never mix). Measured
+/// (Xeon, default Monte Carlo): 8 groups fill the predictor's vectors 70 % of the time, 32
+/// groups 91 %, for 10-20 % more cases/s.
+pub const GROUPS_PER_CHUNK: usize = 32;
 
 /// Counters for throughput reports.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
