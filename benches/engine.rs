@@ -127,6 +127,7 @@ fn guidance(c: &mut Criterion) {
         adaptive: None,
         thin_density_kg_m3: 0.0, // the fixed step everywhere
         thin_step_s: 1.0,
+        coast: aerocap::scenario::CoastKind::Zonal,
     };
     let (r, v, speed) = targeting_state(&s);
     let job = |cos: f64| Job {
@@ -149,6 +150,28 @@ fn guidance(c: &mut Criterion) {
     g.bench_function("prediction_x4_lanes", |b| {
         b.iter(|| predict_all(&dy, &settings, limits, 4, black_box(&four)))
     });
+    // The coast to the real apoapsis (sim.coast = "zonal") against the exit's two-body orbit.
+    let two_body = PredictorSettings {
+        coast: aerocap::scenario::CoastKind::TwoBody,
+        ..settings
+    };
+    g.bench_function("prediction_x4_lanes_two_body_coast", |b| {
+        b.iter(|| predict_all(&dy, &two_body, limits, 4, black_box(&four)))
+    });
+    g.finish();
+
+    // Cost per predictor lane-step by vector occupancy: `occ` of the SIMD slots busy.
+    let mut g = c.benchmark_group("predictor_occupancy");
+    for occ in 1..=aerocap::kernels::LANES {
+        let jobs: Vec<Job> = vec![job(0.8); occ]; // equal jobs: every slot busy to the end
+        let (_, counters) = predict_all(&dy, &settings, limits, occ, &jobs);
+        g.throughput(Throughput::Elements(counters.lane_steps));
+        g.bench_with_input(BenchmarkId::new("lane_steps", occ), &jobs, |b, jobs| {
+            b.iter(|| predict_all(&dy, &settings, limits, occ, black_box(jobs)))
+        });
+    }
+    g.finish();
+    let mut g = c.benchmark_group("predguid");
     // One targeting cycle for four lanes: corrector iterations, predictions packed.
     g.bench_function("targeting_cycle_x4_lanes", |b| {
         b.iter(|| {

@@ -25,6 +25,8 @@ mod regression;
 mod validation_acceptance;
 #[path = "suite/validation_budget.rs"]
 mod validation_budget;
+#[path = "suite/validation_coast.rs"]
+mod validation_coast;
 #[path = "suite/validation_dynamics.rs"]
 mod validation_dynamics;
 #[path = "suite/validation_frames.rs"]

@@ -13,6 +13,7 @@
 pub mod actuator;
 pub mod aero;
 pub mod atmosphere;
+pub mod coast;
 pub mod eom;
 pub mod gravity;
 pub mod heating;

@@ -1,7 +1,7 @@
 //! Planet constants as the kernels need them. Values come from the scenario
 //! (`[planet]`, defaults: thesis Table 2.1); nothing is hard-coded here.
 
-/// A rotating, oblate (J2) planet with a spherical reference surface.
+/// A rotating planet with zonal gravity (J2, J3, J4) and a spherical reference surface.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Planet {
     /// Reference (equatorial) radius; also the surface for altitude and crash.
@@ -10,8 +10,10 @@ pub struct Planet {
     pub mu_km3_s2: f64,
     /// Spin rate about +z; the atmosphere co-rotates.
     pub omega_rad_s: f64,
-    /// Second zonal harmonic (unnormalised).
+    /// Zonal harmonics (unnormalised, referred to `radius_km`).
     pub j2: f64,
+    pub j3: f64,
+    pub j4: f64,
 }
 
 impl Planet {

@@ -33,6 +33,8 @@ fn mars() -> Planet {
         mu_km3_s2: 4.28282804e4,
         omega_rad_s: 7.088218127e-5,
         j2: 0.00196045,
+        j3: 0.0,
+        j4: 0.0,
     }
 }
 
@@ -121,30 +123,71 @@ fn validation_table_rejects_bad_rows() {
     assert!(e.to_string().contains("density_kg_m3 = -0.5"), "{e}");
 }
 
+/// Mars with the JPL MAR097 zonals (Jacobson 2010, AJ 139): J3, J4 as in
+/// data/scenarios/default.toml's comment.
+fn mars_j4() -> Planet {
+    Planet {
+        j3: 3.1475e-5,
+        j4: -1.5387e-5,
+        ..mars()
+    }
+}
+
+#[test]
+fn validation_j3_j4_on_the_axis_and_equator() {
+    // On the spin axis (s = 1): Pn(1) = 1, Pn'(1) = n(n+1)/2, so a_n = mu/r^2 Jn (R/r)^n
+    // ((n+1) + n(n+1)/2 - n(n+1)/2) along +z = (n+1) mu/r^2 Jn (R/r)^n (outwards for Jn > 0).
+    // On the equator (s = 0): P3 = 0, P3' = -3/2: a_3 = +1.5 mu/r^2 J3 (R/r)^3 along +z;
+    // P4 = 3/8, P4' = 0: a_4 = 5 (3/8) mu/r^2 J4 (R/r)^4 radially outwards.
+    let p = mars_j4();
+    let zonal = |r: [f64; 3]| {
+        let a = gravity::acceleration_scalar(&p, r);
+        let b = gravity::acceleration_scalar(&mars(), r);
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+    };
+    let r = 4000.0f64;
+    let (q, g) = (p.radius_km / r, p.mu_km3_s2 / (r * r));
+    let pole = zonal([0.0, 0.0, r]);
+    let want = g * (4.0 * p.j3 * q.powi(3) + 5.0 * p.j4 * q.powi(4));
+    assert!(rel(pole[2], want) < 1e-9, "pole {} vs {want}", pole[2]);
+    let eq = zonal([r, 0.0, 0.0]);
+    assert!(
+        rel(eq[2], 1.5 * g * p.j3 * q.powi(3)) < 1e-9,
+        "equator z {}",
+        eq[2]
+    );
+    assert!(
+        rel(eq[0], 5.0 * 0.375 * g * p.j4 * q.powi(4)) < 1e-9,
+        "equator x {}",
+        eq[0]
+    );
+}
+
 #[test]
 fn validation_j2_acceleration_is_minus_gradient_of_potential() {
-    let p = mars();
-    let pts = [
-        [3500.0, 200.0, 900.0],
-        [-2000.0, 3100.0, -1500.0],
-        [100.0, -50.0, 3600.0],
-        [6792.4, 0.0, 0.0],
-    ];
-    for r in pts {
-        let a = gravity::acceleration_scalar(&p, r);
-        let h = 1e-2; // km; central differences: truncation ~ (h/r)^2, round-off ~ 1e-11 relative
-        let an = a.iter().map(|x| x * x).sum::<f64>().sqrt();
-        for k in 0..3 {
-            let (mut rp, mut rm) = (r, r);
-            rp[k] += h;
-            rm[k] -= h;
-            let grad = (gravity::potential(&p, rp) - gravity::potential(&p, rm)) / (2.0 * h);
-            assert!(
-                ((a[k] + grad) / an).abs() < 1e-9,
-                "r = {r:?} axis {k}: a = {} -dU = {}",
-                a[k],
-                -grad
-            );
+    for p in [mars(), mars_j4()] {
+        let pts = [
+            [3500.0, 200.0, 900.0],
+            [-2000.0, 3100.0, -1500.0],
+            [100.0, -50.0, 3600.0],
+            [6792.4, 0.0, 0.0],
+        ];
+        for r in pts {
+            let a = gravity::acceleration_scalar(&p, r);
+            let h = 1e-2; // km; central differences: truncation ~ (h/r)^2, round-off ~ 1e-11 relative
+            let an = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+            for k in 0..3 {
+                let (mut rp, mut rm) = (r, r);
+                rp[k] += h;
+                rm[k] -= h;
+                let grad = (gravity::potential(&p, rp) - gravity::potential(&p, rm)) / (2.0 * h);
+                assert!(
+                    ((a[k] + grad) / an).abs() < 1e-9,
+                    "r = {r:?} axis {k}: a = {} -dU = {}",
+                    a[k],
+                    -grad
+                );
+            }
         }
     }
 }
@@ -386,4 +429,40 @@ fn validation_actuator_acceleration_limit_matches_bang_coast_bang() {
 fn validation_actuator_ideal_jumps() {
     let (t, _, _) = fly_actuator(90.0, -15.0, Via::Shorter, BankLimits::IDEAL, 0.5);
     assert_eq!(t, 0.5);
+}
+
+#[test]
+fn validation_coast_point_mass_matches_kepler() {
+    // J2 off: the coast must land on the two-body apoapsis, ra = a (1 + e), after the Kepler
+    // time from the start's eccentric anomaly, t = (pi - E0 + e sin E0) / n, for orbits from
+    // near-circular to near-parabolic (apoapsis 400 km .. 3.4e6 km, the sphere of influence), started after periapsis.
+    let p = Planet { j2: 0.0, ..mars() };
+    let mu = p.mu_km3_s2;
+    let rp = 3396.2 + 40.0;
+    for ra in [3796.2, 3896.2, 8000.0, 3.0e4, 3.0e5, 3.4e6] {
+        let a = 0.5 * (rp + ra);
+        let e = (ra - rp) / (ra + rp);
+        let e0: f64 = 0.3; // start 0.3 rad of eccentric anomaly past periapsis
+        let (s, c) = e0.sin_cos();
+        let r0 = [a * (c - e), a * (1.0 - e * e).sqrt() * s, 0.0];
+        let rn = a * (1.0 - e * c);
+        let f = (mu * a).sqrt() / rn;
+        let v0 = [-f * s, f * (1.0 - e * e).sqrt() * c, 0.0];
+        let got = coast::to_apoapsis(&p, V3::splat(r0), V3::splat(v0));
+        let (r_got, t_got) = (got.radius_km.to_array()[0], got.dt_s.to_array()[0]);
+        let n = (mu / (a * a * a)).sqrt();
+        let t_ref = (std::f64::consts::PI - e0 + e * s) / n;
+        println!("ra {ra:>10.1} km: coast {r_got:.6} km, {t_got:.4} s (Kepler {t_ref:.4} s)");
+        // The conditioning worsens as a / r0 grows (an energy error near periapsis moves a far
+        // apoapsis a lot): 1e-6 to 8,000 km (1 cm per km), looser beyond.
+        let tol = if ra <= 8000.0 {
+            1e-6
+        } else if ra <= 3e4 {
+            1e-5
+        } else {
+            1e-3
+        };
+        assert!(rel(r_got, ra) < tol, "ra {ra}: {r_got}");
+        assert!(rel(t_got, t_ref) < tol, "ra {ra}: {t_got} vs {t_ref}");
+    }
 }

@@ -10,7 +10,7 @@ use super::gauss_markov::GmLane;
 use super::lanes::{get, lanes_of, mask_of, set, Lanes};
 use super::pass::guidance_pass;
 use super::record::Trajectory;
-use super::summary::{summarize, LaneEnd, LaneStatus};
+use super::summary::{summarize, ExitState, LaneEnd, LaneStatus};
 use super::CaseOutput;
 use crate::guidance::law::{LaneGuidance, LaneStart, Via};
 use aerocap_kernels::actuator::slew;
@@ -60,6 +60,9 @@ pub(crate) struct Slot {
     pub guidance: Option<Box<dyn LaneGuidance>>,
     pub predictions: u64,
     pub predictor_steps: u64,
+    /// The first located exit.
+    pub exit: Option<ExitState>,
+    pub target_normal: DVec3,
 }
 
 /// One group: its SIMD lanes and the cases in them.
@@ -72,6 +75,7 @@ pub(crate) struct Group {
 struct StepCtx<'a> {
     cfg: &'a RunConfig,
     dy: Dynamics<'a, AtmosphereModel>,
+    /// Atmosphere on: exits are located (and end the lane when `sim.stop_at_exit`).
     detect_exit: bool,
     iface: f64,
     /// Progress: one more per case that ends.
@@ -93,10 +97,13 @@ impl Group {
     /// Put case `index` into the free lane `lane`.
     fn load(&mut self, cfg: &RunConfig, lane: usize, cases: &[CaseSpec], index: usize) {
         let c = &cases[index];
+        let (r0, v0) = (DVec3::from(c.r0_km), DVec3::from(c.v0_km_s));
+        let target_normal = cfg.target_plane.normal(r0, v0);
         let guidance = match (&c.bank, cfg.guidance.as_ref()) {
             (BankProgram::ClosedLoop, Some(law)) => Some(law.new_lane(&LaneStart {
-                r0: DVec3::from(c.r0_km),
-                v0: DVec3::from(c.v0_km_s),
+                r0,
+                v0,
+                target_plane_normal: target_normal,
                 nominal_ballistic_coefficient_kg_m2: c.nominal_ballistic_coefficient_kg_m2,
                 nominal_lift_to_drag: c.nominal_lift_to_drag,
             })),
@@ -120,6 +127,8 @@ impl Group {
             guidance,
             predictions: 0,
             predictor_steps: 0,
+            exit: None,
+            target_normal,
         });
     }
 
@@ -237,12 +246,17 @@ impl Group {
             lanes.act.rate_rad_s = commit.select(a1.rate_rad_s, lanes.act.rate_rad_s);
         }
         let time_up = lanes.t.simd_ge(F64v::splat(cfg.max_time_s));
-        let ended = active & (event | time_up | failed);
+        let stops = if cfg.stop_at_exit { event } else { crash };
+        let ended = active & (stops | time_up | failed);
 
         let alt_now = lanes.y.r.norm() - radius;
         let below = alt_now.simd_lt(F64v::splat(ctx.iface)).to_bitmask();
+        let exit_bits = exit.to_bitmask();
         for lane in lanes_of(commit) {
-            lanes.inside[lane] |= below & (1 << lane) != 0;
+            // An exit clears the flag, so that only a new descent below the interface arms
+            // the next one (the located exit state may sit a hair below it).
+            let bit = 1 << lane;
+            lanes.inside[lane] = exit_bits & bit == 0 && (lanes.inside[lane] || below & bit != 0);
         }
         let mut any_record = false;
         for lane in lanes_of(active) {
@@ -251,7 +265,7 @@ impl Group {
             any_record |= s.trajectory.is_some();
         }
         counters.lane_steps += active.to_bitmask().count_ones() as u64;
-        if any_record || ended.any() {
+        if any_record || ended.any() || exit.any() {
             let ev = Events {
                 commit,
                 ended,
@@ -270,7 +284,7 @@ impl Group {
         let d1 = ctx.dy.diagnostics(&lanes.y, &lanes.p);
         lanes.accumulate(ev.ended & ev.commit, &d1);
         let crash_bits = ev.crash.to_bitmask();
-        let exit_bits = ev.exit.to_bitmask();
+        let exit_bits = (ev.exit & ev.commit).to_bitmask();
         for lane in lanes_of(ev.commit) {
             let s = self.slots[lane].as_mut().expect("active lane has a slot");
             let exited = exit_bits & (1 << lane) != 0;
@@ -278,6 +292,11 @@ impl Group {
                 if let Some(g) = s.guidance.as_mut() {
                     g.mark_exit();
                 }
+                s.exit = s.exit.or(Some(ExitState {
+                    t_s: get(lanes.t, lane),
+                    r: DVec3::from(lanes.y.r.lane(lane)),
+                    v: DVec3::from(lanes.y.v.lane(lane)),
+                }));
             }
             let tel = s.guidance.as_ref().map(|g| g.telemetry());
             if let Some(tr) = s.trajectory.as_mut() {
@@ -298,7 +317,7 @@ impl Group {
                 )
             } else if crash_bits & bit != 0 {
                 (LaneStatus::Crashed, None)
-            } else if exit_bits & bit != 0 {
+            } else if exit_bits & bit != 0 && ctx.cfg.stop_at_exit {
                 (LaneStatus::Exited, None)
             } else {
                 (LaneStatus::TimeLimit, None)
@@ -324,6 +343,8 @@ impl Group {
                 bank_reversals: law.bank_reversals,
                 guidance_predictions: s.predictions,
                 predictor_steps: s.predictor_steps,
+                exit: s.exit,
+                target_normal: s.target_normal,
             };
             let mut trajectory = s.trajectory;
             if let Some(t) = trajectory.as_mut() {
@@ -366,7 +387,7 @@ pub(crate) fn run_chunk(
             atmosphere_enabled: cfg.atmosphere_enabled,
             heating: cfg.heating,
         },
-        detect_exit: cfg.atmosphere_enabled && cfg.stop_at_exit,
+        detect_exit: cfg.atmosphere_enabled,
         iface: cfg.interface_altitude_km(),
         done,
     };

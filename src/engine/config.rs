@@ -2,11 +2,14 @@
 
 use crate::guidance::law::GuidanceLaw;
 use crate::guidance::registry::{self, LawContext};
-use crate::scenario::{AtmosphereKind, HeatingKind, Scenario, ScenarioError};
+use crate::scenario::{
+    AtmosphereKind, CoastKind, HeatingKind, Scenario, ScenarioError, Target, TargetPlaneKind,
+};
 use aerocap_kernels::{
     AtmosphereError, AtmosphereModel, BankLimits, Cospar, ExponentialBand, HeatingModel, Planet,
     TabulatedAtmosphere,
 };
+use glam::DVec3;
 use serde::Deserialize;
 use std::sync::Arc;
 use thiserror::Error;
@@ -29,6 +32,38 @@ pub enum RunConfigError {
     Guidance(#[from] ScenarioError),
 }
 
+/// The plane the final orbit should lie in (thesis eq. 4.7's n_dp).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TargetPlane {
+    /// Each case's entry orbit plane.
+    Entry,
+    /// A fixed inertial plane, by its unit normal.
+    Fixed(DVec3),
+}
+
+impl TargetPlane {
+    /// Inclination i and node Omega give n = (sin i sin Omega, -sin i cos Omega, cos i)
+    /// (Vallado, eq. 2-85 orientation of the angular momentum).
+    pub fn from_target(t: &Target) -> TargetPlane {
+        match t.plane {
+            TargetPlaneKind::Entry => TargetPlane::Entry,
+            TargetPlaneKind::Inclination => {
+                let (si, ci) = t.inclination_deg.to_radians().sin_cos();
+                let (so, co) = t.node_deg.to_radians().sin_cos();
+                TargetPlane::Fixed(DVec3::new(si * so, -si * co, ci))
+            }
+        }
+    }
+
+    /// The unit normal for a case entering at (r0, v0).
+    pub fn normal(&self, r0: DVec3, v0: DVec3) -> DVec3 {
+        match *self {
+            TargetPlane::Entry => r0.cross(v0).normalize_or_zero(),
+            TargetPlane::Fixed(n) => n,
+        }
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct RunConfig {
     pub planet: Planet,
@@ -44,7 +79,8 @@ pub struct RunConfig {
     pub target_apoapsis_altitude_km: f64,
     pub target_periapsis_altitude_km: f64,
     pub apoapsis_tolerance_km: f64,
-    pub target_inclination_deg: f64,
+    pub target_plane: TargetPlane,
+    pub coast: CoastKind,
     pub max_g_load: f64,
     pub max_heat_flux_w_cm2: f64,
     pub max_heat_load_kj_cm2: f64,
@@ -141,6 +177,8 @@ impl RunConfig {
             mu_km3_s2: s.planet.mu_km3_s2,
             omega_rad_s: s.planet.rotation_rate_rad_s,
             j2: s.planet.j2,
+            j3: s.planet.j3,
+            j4: s.planet.j4,
         };
         let iface = s.atmosphere.interface_altitude_km;
         let atmosphere = match s.atmosphere.model {
@@ -191,7 +229,8 @@ impl RunConfig {
             target_apoapsis_altitude_km: s.target.apoapsis_altitude_km,
             target_periapsis_altitude_km: s.target.periapsis_altitude_km,
             apoapsis_tolerance_km: s.target.apoapsis_tolerance_km,
-            target_inclination_deg: s.target.inclination_deg,
+            target_plane: TargetPlane::from_target(&s.target),
+            coast: s.sim.coast,
             max_g_load: s.constraints.max_g_load,
             max_heat_flux_w_cm2: s.constraints.max_heat_flux_w_cm2,
             max_heat_load_kj_cm2: s.constraints.max_heat_load_kj_cm2,

@@ -6,7 +6,9 @@ use super::chunk::{Group, GroupCounters};
 use super::config::RunConfig;
 use super::lanes::get;
 use crate::guidance::law::{GuidanceLaw, Nav, Request};
-use crate::guidance::predictor::{serve, Job, PredictionRequest, PredictorCounters};
+use crate::guidance::predictor::{
+    serve, Job, PredictionRequest, PredictorCounters, PredictorSettings,
+};
 use aerocap_kernels::{DensityModel, Dynamics, LANES};
 use std::collections::VecDeque;
 
@@ -64,9 +66,13 @@ pub(crate) fn guidance_pass<A: DensityModel>(
     // Predictions: each result goes straight back to its lane, whose follow-up request (if
     // any) takes the freed vector slot.
     let mut pc = PredictorCounters::default();
+    let settings = PredictorSettings {
+        coast: cfg.coast,
+        ..law.predictor()
+    };
     serve(
         dy,
-        &law.predictor(),
+        &settings,
         cfg.actuator,
         lanes_per_vector,
         &mut queue,

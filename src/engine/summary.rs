@@ -2,7 +2,8 @@
 
 use super::config::RunConfig;
 use crate::orbit::{post_capture_dv, Elements};
-use aerocap_kernels::DensityModel;
+use crate::scenario::CoastKind;
+use aerocap_kernels::{coast, DensityModel, V3};
 use glam::DVec3;
 use serde::Serialize;
 
@@ -81,7 +82,7 @@ pub struct Summary {
     pub periapsis_altitude_km: Option<f64>,
     pub inclination_deg: Option<f64>,
     pub exit_time_s: Option<f64>,
-    /// From entry to the first apoapsis after exit (Kepler coast).
+    /// From entry to the first apoapsis after exit (the run's coast, `sim.coast`).
     pub time_to_apoapsis_s: Option<f64>,
     pub min_altitude_km: f64,
     pub peak_g_load: f64,
@@ -123,6 +124,60 @@ pub(crate) struct LaneEnd {
     pub bank_reversals: u32,
     pub guidance_predictions: u64,
     pub predictor_steps: u64,
+    /// The first atmospheric exit (time, inertial state), also when the flight went on.
+    pub exit: Option<ExitState>,
+    /// Unit normal of the target plane for this case.
+    pub target_normal: DVec3,
+}
+
+/// A located atmospheric exit.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ExitState {
+    pub t_s: f64,
+    pub r: DVec3,
+    pub v: DVec3,
+}
+
+/// The orbit after exit, at its first apoapsis.
+struct CaptureOrbit {
+    captured: bool,
+    apoapsis_radius_km: Option<f64>,
+    /// Osculating periapsis at the apoapsis (at exit when not captured).
+    periapsis_radius_km: f64,
+    normal: DVec3,
+    inclination_deg: f64,
+    /// From the state the coast starts from.
+    coast_time_s: Option<f64>,
+}
+
+/// Carry the state (r, v) to its first apoapsis by the run's coast (`sim.coast`).
+fn capture_orbit(cfg: &RunConfig, r: DVec3, v: DVec3) -> CaptureOrbit {
+    let mu = cfg.planet.mu_km3_s2;
+    let at_exit = Elements::from_rv(mu, r, v);
+    let osculating = |el: &Elements, dt: Option<f64>| CaptureOrbit {
+        captured: el.is_elliptic(),
+        apoapsis_radius_km: el.apoapsis_radius_km,
+        periapsis_radius_km: el.periapsis_radius_km,
+        normal: el.h.normalize_or_zero(),
+        inclination_deg: el.inclination_rad.to_degrees(),
+        coast_time_s: dt,
+    };
+    if !at_exit.is_elliptic() || cfg.coast == CoastKind::TwoBody {
+        return osculating(&at_exit, at_exit.time_to_apoapsis_s());
+    }
+    let apo = coast::to_apoapsis(
+        &cfg.planet,
+        V3::splat(r.to_array()),
+        V3::splat(v.to_array()),
+    );
+    let (ra, dt) = (apo.radius_km.to_array()[0], apo.dt_s.to_array()[0]);
+    let there = Elements::from_rv(mu, DVec3::from(apo.r.lane(0)), DVec3::from(apo.v.lane(0)));
+    CaptureOrbit {
+        apoapsis_radius_km: Some(ra),
+        // At r.v = 0 the osculating orbit has its apsides at r: the other one is the periapsis.
+        periapsis_radius_km: there.periapsis_radius_km.min(ra),
+        ..osculating(&there, Some(dt))
+    }
 }
 
 pub(crate) fn summarize(cfg: &RunConfig, end: LaneEnd) -> Summary {
@@ -157,34 +212,42 @@ pub(crate) fn summarize(cfg: &RunConfig, end: LaneEnd) -> Summary {
         final_position_km: end.r,
         final_velocity_km_s: end.v,
     };
-    match end.status {
+    s.exit_time_s = end.exit.map(|e| e.t_s);
+    // The orbit is read from the first exit when the flight went on after it (stop_at_exit
+    // false), from the end state in vacuum runs.
+    let from = match end.status {
         LaneStatus::Failed => return s,
         LaneStatus::Crashed => {
             s.outcome = Outcome::Crash;
             return s;
         }
-        LaneStatus::Exited => s.exit_time_s = Some(end.t_s),
-        LaneStatus::TimeLimit => {
-            // Inside the atmosphere the osculating orbit is not the one the vehicle gets.
+        LaneStatus::Exited | LaneStatus::TimeLimit => {
+            // Inside the atmosphere at the time limit: not the orbit the vehicle gets.
             let altitude_km = DVec3::from(end.r).length() - radius;
-            if cfg.atmosphere_enabled && altitude_km < cfg.atmosphere.interface_altitude_km() {
+            let inside = altitude_km < cfg.atmosphere.interface_altitude_km();
+            if end.status == LaneStatus::TimeLimit && cfg.atmosphere_enabled && inside {
                 s.outcome = Outcome::TimeLimit;
                 return s;
             }
+            end.exit.unwrap_or(ExitState {
+                t_s: end.t_s,
+                r: DVec3::from(end.r),
+                v: DVec3::from(end.v),
+            })
         }
-    }
-    let el = Elements::from_rv(mu, DVec3::from(end.r), DVec3::from(end.v));
-    let inc_deg = el.inclination_rad.to_degrees();
-    s.inclination_deg = Some(inc_deg);
-    s.periapsis_altitude_km = Some(el.periapsis_radius_km - radius);
-    s.captured = el.is_elliptic();
-    if let Some(ra) = el.apoapsis_radius_km {
+    };
+    let orbit = capture_orbit(cfg, from.r, from.v);
+    s.inclination_deg = Some(orbit.inclination_deg);
+    s.periapsis_altitude_km = Some(orbit.periapsis_radius_km - radius);
+    s.captured = orbit.captured;
+    if let Some(ra) = orbit.apoapsis_radius_km {
         s.apoapsis_altitude_km = Some(ra - radius);
-        s.time_to_apoapsis_s = el.time_to_apoapsis_s().map(|dt| end.t_s + dt);
-        let wedge = (inc_deg - cfg.target_inclination_deg).abs().to_radians();
+        s.time_to_apoapsis_s = orbit.coast_time_s.map(|dt| from.t_s + dt);
+        // Thesis eq. 4.7: the wedge between the final orbit normal and the target plane's.
+        let wedge = orbit.normal.dot(end.target_normal).clamp(-1.0, 1.0).acos();
         let dv = post_capture_dv(
             mu,
-            el.periapsis_radius_km,
+            orbit.periapsis_radius_km,
             ra,
             radius + cfg.target_periapsis_altitude_km,
             radius + cfg.target_apoapsis_altitude_km,

@@ -73,6 +73,8 @@ pub struct LawCounters {
 pub struct LaneStart {
     pub r0: DVec3,
     pub v0: DVec3,
+    /// Unit normal of the plane the final orbit should lie in (`[target]`, thesis eq. 4.7).
+    pub target_plane_normal: DVec3,
     /// The vehicle guidance believes in (the truth may be dispersed).
     pub nominal_ballistic_coefficient_kg_m2: f64,
     pub nominal_lift_to_drag: f64,

@@ -2,8 +2,9 @@
 //! numerical predictor): fly a lane's current state forward along a bank profile with the
 //! guidance's own model (nominal atmosphere x the estimated density factor, estimated L/D,
 //! nominal ballistic coefficient), RK4 with the truth's kernels, until
-//! - atmospheric exit (climbing above the interface): the two-body orbit there (apoapsis
-//!   +inf if hyperbolic); no refinement is needed since that orbit is constant in vacuum;
+//! - atmospheric exit (climbing above the interface): the orbit is carried to its first
+//!   apoapsis by the run's coast ([`aerocap_kernels::coast`] under the zonal field, or the
+//!   exit state's two-body orbit); apoapsis +inf if hyperbolic;
 //! - capture, apoapsis -inf: altitude 0, or inertial energy below -mu / r_interface (the
 //!   vehicle can never climb back to the interface: drag only removes energy), or the
 //!   prediction outlasting `max_time_s`.
@@ -18,9 +19,11 @@
 //! A prediction's result depends on its own inputs only, whatever it shares a vector with.
 
 use crate::scenario::rules::{check_table, Rule};
-use crate::scenario::{from_table, ScenarioError};
+use crate::scenario::{from_table, CoastKind, ScenarioError};
 use aerocap_kernels::actuator::{slew, BankLimits, BankState, Via};
-use aerocap_kernels::{rk4, rk45, DensityModel, Dynamics, F64v, LaneParams, State, LANES, V3};
+use aerocap_kernels::{
+    coast, rk4, rk45, DensityModel, Dynamics, F64v, LaneParams, Planet, State, LANES, V3,
+};
 use serde::Deserialize;
 use std::collections::VecDeque;
 
@@ -39,6 +42,8 @@ pub struct PredictorSettings {
     /// steps of `thin_step_s` (0 density: off).
     pub thin_density_kg_m3: f64,
     pub thin_step_s: f64,
+    /// After exit: the run's coast (`sim.coast`), set by the engine, not by a law.
+    pub coast: CoastKind,
 }
 
 /// Error control of the adaptive predictor: a step is accepted when its estimated local
@@ -115,6 +120,7 @@ impl PredictorTable {
             }),
             thin_density_kg_m3: self.thin_density_kg_m3,
             thin_step_s: self.thin_step_s,
+            coast: CoastKind::Zonal,
         }
     }
 }
@@ -215,11 +221,13 @@ pub enum PredictedEnd {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Prediction {
     pub end: PredictedEnd,
-    /// Apoapsis altitude of the exit orbit, km: +inf hyperbolic, -inf when it never exits.
+    /// Altitude of the first apoapsis after exit, km: +inf hyperbolic, -inf when it never
+    /// exits.
     pub apoapsis_altitude_km: f64,
-    /// Periapsis altitude of the exit orbit, km (NaN when it never exits).
+    /// Periapsis altitude of the orbit at that apoapsis (at exit if hyperbolic), km (NaN
+    /// when it never exits).
     pub periapsis_altitude_km: f64,
-    /// Unit angular momentum of the exit orbit (zero when it never exits).
+    /// Unit angular momentum there (zero when it never exits).
     pub orbit_normal: [f64; 3],
     /// Time from the prediction's start to its end, s.
     pub duration_s: f64,
@@ -396,7 +404,12 @@ pub fn serve<A: DensityModel, T: Copy>(
         if !done.any() {
             continue;
         }
-        let orbit = exit_orbit(&y1, mu, radius, energy);
+        let orbit = match settings.coast {
+            CoastKind::Zonal if exited.any() => {
+                coasted_orbit(&dy.planet, y1.r, y1.v, exited, mu, radius)
+            }
+            _ => exit_orbit(y1.r, y1.v, mu, radius),
+        };
         let (ex, cr, tr) = (
             exited.to_bitmask(),
             crashed.to_bitmask(),
@@ -530,10 +543,31 @@ fn advance<A: DensityModel>(
     }
 }
 
-/// Two-body apoapsis and periapsis altitudes and the unit orbit normal of the states `y`:
+/// The zonal coast of the `exited` slots (the others keep their state: their result is not
+/// read): apoapsis altitude from the coast, periapsis and normal of the orbit there.
+fn coasted_orbit(
+    p: &Planet,
+    r: V3,
+    v: V3,
+    exited: F64v,
+    mu: F64v,
+    radius: F64v,
+) -> (F64v, F64v, V3) {
+    let parked = V3::splat([1.0e5, 0.0, 0.0]);
+    let apo = coast::to_apoapsis(
+        p,
+        V3::select(exited, r, parked),
+        V3::select(exited, v, V3::splat([0.0, 0.06, 0.0])),
+    );
+    let (_, rp, n) = exit_orbit(apo.r, apo.v, mu, radius);
+    (apo.radius_km - radius, rp, n)
+}
+
+/// Two-body apoapsis and periapsis altitudes and the unit orbit normal of the states (r, v):
 /// a = -mu / 2E, e^2 = 1 - h^2 / (mu a), ra = a (1 + e); hyperbolic: ra = +inf.
-fn exit_orbit(y: &State, mu: F64v, radius: F64v, energy: F64v) -> (F64v, F64v, V3) {
-    let hv = y.r.cross(y.v);
+fn exit_orbit(r: V3, v: V3, mu: F64v, radius: F64v) -> (F64v, F64v, V3) {
+    let energy = F64v::HALF * v.norm2() - mu / r.norm();
+    let hv = r.cross(v);
     let hh = hv.norm2();
     let a = -mu / (F64v::splat(2.0) * energy);
     let e = (F64v::ONE - hh / (mu * a)).max(F64v::ZERO).sqrt();

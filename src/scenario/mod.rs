@@ -197,6 +197,8 @@ pub struct PlanetCfg {
     pub mu_km3_s2: f64,
     pub rotation_rate_rad_s: f64,
     pub j2: f64,
+    pub j3: f64,
+    pub j4: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -284,7 +286,31 @@ pub struct Target {
     pub apoapsis_altitude_km: f64,
     pub periapsis_altitude_km: f64,
     pub apoapsis_tolerance_km: f64,
+    /// Which plane the final orbit should lie in (thesis eq. 4.7's n_dp).
+    pub plane: TargetPlaneKind,
+    /// The target plane when `plane = "inclination"`: inclination and ascending node
+    /// (right ascension in the inertial frame at entry), deg.
     pub inclination_deg: f64,
+    pub node_deg: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TargetPlaneKind {
+    /// The plane of `target.inclination_deg` and `target.node_deg`.
+    Inclination,
+    /// The entry orbit's plane (inertial r0 x v0 of each case).
+    Entry,
+}
+
+/// How the orbit after exit is carried to its first apoapsis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CoastKind {
+    /// Numerical coast under the planet's zonal gravity (`aerocap_kernels::coast`).
+    Zonal,
+    /// The two-body orbit of the exit state (the thesis's AECASIM reading).
+    TwoBody,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -301,6 +327,7 @@ pub struct Sim {
     pub step_s: f64,
     pub max_time_s: f64,
     pub stop_at_exit: bool,
+    pub coast: CoastKind,
     pub lanes_per_group: u32,
     pub threads: u32,
 }

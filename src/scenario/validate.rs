@@ -66,6 +66,8 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
         "rad/s",
     )?;
     Check::range("planet.j2", p.j2, -0.1, 0.1, false, false, "")?;
+    Check::range("planet.j3", p.j3, -0.1, 0.1, false, false, "")?;
+    Check::range("planet.j4", p.j4, -0.1, 0.1, false, false, "")?;
 
     let a = &s.atmosphere;
     Check::positive(
@@ -286,6 +288,15 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
         t.inclination_deg,
         0.0,
         180.0,
+        false,
+        false,
+        "deg",
+    )?;
+    Check::range(
+        "target.node_deg",
+        t.node_deg,
+        -360.0,
+        360.0,
         false,
         false,
         "deg",

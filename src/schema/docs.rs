@@ -1,6 +1,6 @@
 //! `docs/datasets.md`, generated from the column tables (`aerocap datasets` prints it).
 
-use super::{Field, CORRIDOR, DRAWS, GRID_POINT, SUMMARY, TRAJECTORY};
+use super::{Field, CORRIDOR, DRAWS, GRID_POINT, NULL_RULES, SUMMARY, TRAJECTORY};
 use std::fmt::Write;
 
 fn table<T>(out: &mut String, fields: &[Field<T>]) {
@@ -72,6 +72,26 @@ fn section<T>(o: &mut String, title: &str, intro: &str, fields: Option<&[Field<T
     }
 }
 
+/// The null rules of the summary's optional columns (`NULL_RULES`).
+fn null_rules(o: &mut String) {
+    let _ = writeln!(
+        o,
+        "### Null rules\nA column not listed as null for a case's row always holds a finite number. \
+`exit_time_s` is null exactly when the vehicle never climbed out through the interface (a crash \
+or time limit after an exit and re-entry keeps it); `phase_change_time_s` is null for open-loop \
+guidance and until a law switches phase.\n\n| when | null columns |\n|---|---|"
+    );
+    for r in NULL_RULES {
+        let cols = if r.null.is_empty() {
+            "none".to_string()
+        } else {
+            r.null.join(", ")
+        };
+        let _ = writeln!(o, "| {} | {cols} |", r.when);
+    }
+    let _ = writeln!(o);
+}
+
 /// The whole of docs/datasets.md.
 pub fn markdown() -> String {
     let mut o = String::from(PREAMBLE);
@@ -88,6 +108,7 @@ pub fn markdown() -> String {
         "The case's result: every key of `aerocap simulate --json` but the final state vector.",
         Some(SUMMARY),
     );
+    null_rules(&mut o);
     section(
         &mut o,
         "cases.parquet (`aerocap corridor`)",

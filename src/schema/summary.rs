@@ -21,11 +21,11 @@ macro_rules! val {
 pub const SUMMARY: &[Field<Summary>] = &[
     Field::string("outcome", "target_match, target_miss, crash, structure_failure, max_heat_flux, burnout (thesis 4.4 order), failed (non-finite), time_limit (still in the atmosphere at sim.max_time_s: not captured, no orbit, no delta-V)", |s: &Summary| s.outcome.as_str().to_string()),
     Field::boolean("captured", "elliptic orbit after the pass", |s: &Summary| s.captured),
-    opt!(apoapsis_altitude_km, "km", "two-body orbit at exit (null: not captured / crash)"),
-    opt!(periapsis_altitude_km, "km", "two-body orbit at exit (null: not captured / crash)"),
-    opt!(inclination_deg, "deg", "of the exit orbit"),
-    opt!(exit_time_s, "s", "atmospheric exit (null: none)"),
-    opt!(time_to_apoapsis_s, "s", "from entry to the first apoapsis (Kepler coast after exit)"),
+    opt!(apoapsis_altitude_km, "km", "first apoapsis after exit, coasted under the planet's zonal gravity (sim.coast = \"zonal\"; \"two-body\": the exit state's Kepler orbit); above planet.radius_km"),
+    opt!(periapsis_altitude_km, "km", "osculating periapsis of the orbit at that apoapsis (the orbit the periapsis-raise burn acts on); at exit when hyperbolic"),
+    opt!(inclination_deg, "deg", "of the orbit at that apoapsis (at exit when hyperbolic)"),
+    opt!(exit_time_s, "s", "first atmospheric exit, also when the flight went on (sim.stop_at_exit = false)"),
+    opt!(time_to_apoapsis_s, "s", "from entry to the first apoapsis after exit (the coast)"),
     val!(min_altitude_km, "km", "lowest altitude"),
     val!(peak_g_load, "g", "peak sensed aerodynamic load"),
     val!(peak_heat_flux_w_cm2, "W/cm^2", "peak stagnation heat flux"),
@@ -33,7 +33,7 @@ pub const SUMMARY: &[Field<Summary>] = &[
     val!(peak_dynamic_pressure_kpa, "kPa", "peak dynamic pressure"),
     opt!(dv_periapsis_raise_m_s, "m/s", "post-capture burn at apoapsis raising the periapsis (null: not captured)"),
     opt!(dv_apoapsis_correction_m_s, "m/s", "post-capture burn at periapsis correcting the apoapsis (null: not captured)"),
-    opt!(dv_plane_change_m_s, "m/s", "plane change to the target inclination (null: not captured)"),
+    opt!(dv_plane_change_m_s, "m/s", "plane change 2 V sin(eps/2), eps the angle between the orbit normal at apoapsis and the target plane's (thesis eq. 4.6-4.7; [target] plane) (null: not captured)"),
     opt!(dv_total_m_s, "m/s", "sum of the three burns (null: not captured)"),
     opt!(phase_change_time_s, "s", "PredGuid energy management -> targeting (null: other laws, open loop, none)"),
     Field::u64("bank_reversals", "-", "bank reversals commanded", |s: &Summary| s.bank_reversals as u64),
@@ -43,4 +43,45 @@ pub const SUMMARY: &[Field<Summary>] = &[
     Field::string("failure_reason", "why a lane failed (empty otherwise)", |s: &Summary| s.failure_reason.clone().unwrap_or_default()),
     val!(final_time_s, "s", "where integration ended"),
     Field::u64("steps", "-", "integration steps", |s: &Summary| s.steps),
+];
+
+/// Which optional summary columns are null, and when (`docs/datasets.md` "Null rules"; the
+/// tests fly a case of every row and check it).
+pub struct NullRule {
+    pub when: &'static str,
+    pub null: &'static [&'static str],
+}
+
+/// The orbit and delta-V columns: they exist only for an orbit the vehicle really gets.
+pub const ORBIT_COLUMNS: &[&str] = &[
+    "apoapsis_altitude_km",
+    "periapsis_altitude_km",
+    "inclination_deg",
+    "time_to_apoapsis_s",
+    "dv_periapsis_raise_m_s",
+    "dv_apoapsis_correction_m_s",
+    "dv_plane_change_m_s",
+    "dv_total_m_s",
+];
+
+pub const NULL_RULES: &[NullRule] = &[
+    NullRule {
+        when: "captured = true (target_match, target_miss, structure_failure, max_heat_flux, burnout on an elliptic orbit)",
+        null: &[],
+    },
+    NullRule {
+        when: "exited on a hyperbolic orbit (captured = false; target_miss or a limit class)",
+        null: &[
+            "apoapsis_altitude_km",
+            "time_to_apoapsis_s",
+            "dv_periapsis_raise_m_s",
+            "dv_apoapsis_correction_m_s",
+            "dv_plane_change_m_s",
+            "dv_total_m_s",
+        ],
+    },
+    NullRule {
+        when: "crash, failed, time_limit",
+        null: ORBIT_COLUMNS,
+    },
 ];

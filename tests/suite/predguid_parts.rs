@@ -154,6 +154,7 @@ fn validation_predictor_matches_the_truth_integration() {
             adaptive: None,
             thin_density_kg_m3: 0.0, // the fixed step everywhere
             thin_step_s: 1.0,
+            coast: aerocap::scenario::CoastKind::Zonal,
         };
         predict_all(&dy, &set, BankLimits::IDEAL, 4, &[job]).0[0]
     };

@@ -23,7 +23,8 @@ fn regression_default_scenario_open_loop() {
     pin("min_altitude_km", s.min_altitude_km, PIN_MIN);
 }
 
-const PIN_APO: f64 = 496.0823343064535;
+// The first apoapsis after the J2 coast (issue 9): 5.32 km below the exit's two-body 496.08 km.
+const PIN_APO: f64 = 490.76364936049094;
 const PIN_EXIT: f64 = 370.70582435042354;
 const PIN_G: f64 = 8.320520222878043;
 const PIN_Q: f64 = 10.790637738320397;
@@ -33,20 +34,28 @@ const PIN_MIN: f64 = 14.5558886548406;
 fn regression_default_scenario_predguid() {
     // The embedded default (PredGuid), pinned: any change to guidance logic or constants shows.
     // Re-pinned with the predictor's 12 s steps below 3e-6 kg/m^3 (issue 10): 494.77 ->
-    // 495.46 km, exit 647.76 -> 647.46 s, 7,595 -> 5,173 predictor steps.
+    // 495.46 km, exit 647.76 -> 647.46 s, 7,595 -> 5,173 predictor steps. Re-pinned with
+    // the J2 coast to the real first apoapsis in summary and predictor (issue 9): 495.46 km
+    // (two-body) -> 496.28 km (coasted; PredGuid now aims at the real apoapsis), exit
+    // 647.46 -> 642.15 s, 106 -> 105 predictions.
     let s = run(&scenario(&[]), false).summary;
     assert_eq!(s.outcome, aerocap::engine::Outcome::TargetMatch);
     pin(
         "apoapsis_altitude_km",
         s.apoapsis_altitude_km.unwrap(),
-        495.45912394827656,
+        496.2810031252834,
     );
-    pin("exit_time_s", s.exit_time_s.unwrap(), 647.4624668914405);
+    pin("exit_time_s", s.exit_time_s.unwrap(), 642.1524196696505);
     pin("peak_g_load", s.peak_g_load, 4.72604425528889);
-    pin("heat_load_kj_cm2", s.heat_load_kj_cm2, 15.191344303518962);
+    pin("heat_load_kj_cm2", s.heat_load_kj_cm2, 15.172878061078979);
+    pin(
+        "time_to_apoapsis_s",
+        s.time_to_apoapsis_s.unwrap(),
+        2509.2649993498767,
+    );
     assert_eq!(s.phase_change_time_s, Some(281.0));
     assert_eq!(
         (s.bank_reversals, s.guidance_predictions, s.predictor_steps),
-        (3, 106, 5173)
+        (3, 105, 5108)
     );
 }

@@ -144,3 +144,48 @@ fn validation_post_capture_dv_matches_vis_viva() {
     assert!(d.apoapsis_correction_km_s < 1e-12);
     assert!((d.plane_change_km_s - 0.1001).abs() < 1e-4);
 }
+
+#[test]
+fn validation_plane_change_is_the_wedge_to_the_target_plane() {
+    // Thesis eq. 4.6-4.7: dV = 2 V sin(eps/2), eps = acos(i_h . n_dp), V the final circular
+    // orbit's speed (500 km). The open-loop 70.75 deg bank turns the orbit ~42 deg: for the
+    // equatorial target eps is the inclination; the entry plane of this equatorial entry is
+    // the same plane; a target plane tilted by 10 deg about the node line shrinks the wedge.
+    let v_final = (MU / (R_MARS + 500.0)).sqrt();
+    let fly = |sets: &[&str]| {
+        let mut all = vec!["guidance.mode=constant-bank"];
+        all.extend_from_slice(sets);
+        run(&scenario(&all), false).summary
+    };
+    let eq = fly(&[]);
+    let inc = eq.inclination_deg.unwrap();
+    let dv = eq.dv_plane_change_m_s.unwrap();
+    let want = 2.0 * v_final * (0.5 * inc.to_radians()).sin() * 1e3;
+    println!("inclination {inc:.4} deg: plane change {dv:.3} m/s (2 V sin(i/2) = {want:.3})");
+    assert!(inc > 30.0);
+    assert!((dv - want).abs() < 1e-9 * want);
+    let entry = fly(&["target.plane=entry"]);
+    assert!((entry.dv_plane_change_m_s.unwrap() - dv).abs() < 1e-6);
+    // A target plane of 10 deg inclination and node O: spherical trigonometry gives
+    // cos eps = cos i cos 10 + sin i sin 10 cos(O_orbit - O), so over O = 0, 90, 180, 270 deg
+    // the sum of opposite cosines is 2 cos i cos 10 and the squared differences add to
+    // (2 sin i sin 10)^2, whatever the orbit's node.
+    let c: Vec<f64> = [0.0, 90.0, 180.0, 270.0]
+        .iter()
+        .map(|node| {
+            let n = format!("target.node_deg={node}");
+            let s = fly(&["target.inclination_deg=10", &n]);
+            let eps = 2.0 * (s.dv_plane_change_m_s.unwrap() * 1e-3 / (2.0 * v_final)).asin();
+            println!(
+                "target 10 deg, node {node}: wedge {:.3} deg",
+                eps.to_degrees()
+            );
+            eps.cos()
+        })
+        .collect();
+    let (i, t) = (inc.to_radians(), 10f64.to_radians());
+    assert!((c[0] + c[2] - 2.0 * i.cos() * t.cos()).abs() < 1e-9);
+    assert!((c[1] + c[3] - 2.0 * i.cos() * t.cos()).abs() < 1e-9);
+    let b2 = (c[0] - c[2]).powi(2) + (c[1] - c[3]).powi(2);
+    assert!((b2 - (2.0 * i.sin() * t.sin()).powi(2)).abs() < 1e-9);
+}

@@ -65,9 +65,11 @@ impl Vinh<'_> {
 fn cross_check(engine_step_s: f64) -> (f64, f64, [f64; 3]) {
     // An inclined, rotating, oblate pass: latitude and heading non-zero so that every
     // Coriolis, centrifugal and J2 term is exercised; 600 s from the interface with the
-    // atmosphere on (exit at ~6 min, then vacuum coast).
+    // atmosphere on (the density is negligible after ~6 min). The interface is raised to
+    // 1000 km so that no located exit event splits a step: both formulations share the grid.
     let s = scenario(&[
         "guidance.mode=constant-bank",
+        "atmosphere.interface_altitude_km=1000",
         "entry.latitude_deg=20",
         "entry.longitude_deg=-35",
         "entry.heading_deg=30",
@@ -144,6 +146,20 @@ fn validation_jacobi_integral_rotating_j2_vacuum() {
     // J2 and rotation on, atmosphere off: the potential is axisymmetric about the spin axis,
     // so the Jacobi integral C = |v_rel|^2/2 - w^2 (x^2 + y^2)/2 + U = E - w h_z is conserved.
     // One sol (88775 s) on the inclined orbit of thesis Example 2.
+    jacobi_drift(&[], 88775.0);
+}
+
+#[test]
+fn validation_jacobi_integral_rotating_j2_j3_j4_vacuum() {
+    // The zonal field stays axisymmetric with J3 and J4 (JPL MAR097, Jacobson 2010): the same
+    // integral over half a sol (issue 9: 1e-9).
+    jacobi_drift(
+        &["planet.j3=3.1475e-5", "planet.j4=-1.5387e-5"],
+        0.5 * 88775.0,
+    );
+}
+
+fn jacobi_drift(extra: &[&str], duration_s: f64) {
     let rp = 2.0 * R_MARS;
     let vp = (MU * (2.0 / rp - 1.0 / (2.0 * rp))).sqrt();
     let sets = [
@@ -157,8 +173,12 @@ fn validation_jacobi_integral_rotating_j2_vacuum() {
         "entry.longitude_deg=90".into(),
         "entry.heading_deg=15".into(),
         "sim.step_s=5".into(),
-        "sim.max_time_s=88775".into(),
+        format!("sim.max_time_s={duration_s}"),
     ];
+    let sets: Vec<String> = sets
+        .into_iter()
+        .chain(extra.iter().map(|x| x.to_string()))
+        .collect();
     let s = scenario(&sets.iter().map(String::as_str).collect::<Vec<_>>());
     let cfg = config(&s);
     let tr = run(&s, true).trajectory.unwrap();
@@ -184,7 +204,7 @@ fn validation_jacobi_integral_rotating_j2_vacuum() {
     let turn = h(&tr.rows[0])
         .angle_between(h(tr.rows.last().unwrap()))
         .to_degrees();
-    println!("Jacobi integral over one sol: max relative drift {worst:.2e}; orbit normal moved {turn:.3} deg by J2");
+    println!("Jacobi integral over {duration_s} s {extra:?}: max relative drift {worst:.2e}; orbit normal moved {turn:.3} deg by the zonals");
     assert!(turn > 0.01);
     assert!(worst < 1e-9, "Jacobi drift {worst}");
 }

@@ -99,6 +99,7 @@ fn check_law(law: &str, bound_km: f64) {
         adaptive: None,
         thin_density_kg_m3: 0.0, // the fixed step everywhere
         thin_step_s: 1.0,
+        coast: aerocap::scenario::CoastKind::Zonal,
     };
     let (reference, rc) = predict_all(&dy, &fine, limits, 4, &js);
     let half = PredictorSettings {

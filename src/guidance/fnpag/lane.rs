@@ -127,7 +127,7 @@ fn cost_m_s(p: &FnpagParams, pred: &Prediction) -> f64 {
 impl FnpagLane {
     pub fn new(p: Arc<FnpagParams>, start: &LaneStart) -> FnpagLane {
         FnpagLane {
-            plane_normal: start.r0.cross(start.v0).normalize_or_zero(),
+            plane_normal: start.target_plane_normal,
             est: Estimator::new(
                 start.nominal_ballistic_coefficient_kg_m2,
                 start.nominal_lift_to_drag,

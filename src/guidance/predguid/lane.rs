@@ -51,7 +51,8 @@ enum Pending {
 pub struct PredGuidLane {
     p: Arc<PredGuidParams>,
     pub phase: Phase,
-    /// Unit normal of the desired orbit plane (the entry orbit plane, thesis 3.3.2).
+    /// Unit normal of the desired orbit plane (the scenario's target plane; the thesis 3.3.2
+    /// flies to the entry plane, which is the default target plane's equator here).
     pub plane_normal: DVec3,
     pub est: Estimator,
     /// +1 / -1: lift to the right / left.
@@ -81,7 +82,7 @@ impl PredGuidLane {
         let initial = p.initial_bank_rad;
         PredGuidLane {
             phase: Phase::Entry,
-            plane_normal: start.r0.cross(start.v0).normalize_or_zero(),
+            plane_normal: start.target_plane_normal,
             est: Estimator::new(
                 start.nominal_ballistic_coefficient_kg_m2,
                 start.nominal_lift_to_drag,
