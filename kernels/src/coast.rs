@@ -4,7 +4,7 @@
 //! apoapsis: the two-body apoapsis of the exit state is off by kilometres (about 12 km near
 //! a 500 km Mars target, tens of km on high orbits). Method, per lane and always the same
 //! work (lanes never mix, no masking):
-//! 1. `COAST_STEPS` RK4 steps of gravity only over the osculating orbit's eccentric anomaly
+//! 1. `steps` RK4 steps (`COAST_STEPS` for results, `PREDICTOR_COAST_STEPS` in the predictors) of gravity only over the osculating orbit's eccentric anomaly
 //!    E, from the start's E0 to pi, each lasting its Kepler time dt = (dE - e d(sin E)) / n.
 //!    The E grid is uniform in w = asinh(k E), k = sqrt(e / (2 (1 - e))): with
 //!    1 - e cos E ~ (1 - e) + e E^2 / 2 that makes every step about the same fraction of the
@@ -21,8 +21,15 @@ use crate::planet::Planet;
 use crate::vec3::V3;
 use crate::F64v;
 
-/// Steps over the half orbit (about 20 s each on a 500 km Mars capture orbit).
+/// Steps over the half orbit for reported results (about 20 s each on a 500 km Mars capture
+/// orbit; within 2 m of an independent integration there, 70 m at 21,000 km).
 pub const COAST_STEPS: usize = 64;
+/// Steps for the guidance predictors, which fly a coast per prediction: 1.5 m off at 490 km,
+/// 0.1 % of the apoapsis altitude at 21,000 km (bound 0.2 %) (validation_coast_predictor_steps), for a
+/// quarter of the cost.
+pub const PREDICTOR_COAST_STEPS: usize = 16;
+/// Relative distance from the two-body apoapsis beyond which a coast is not trusted.
+pub const FALLBACK_FRACTION: f64 = 0.05;
 /// Newton steps on r.v = 0 (quadratic convergence; the first step is tens of seconds).
 pub const REFINE_ITERATIONS: usize = 3;
 
@@ -33,9 +40,11 @@ pub struct Apoapsis {
     pub radius_km: F64v,
     /// Coast time from the start state, s (NaN for a non-elliptic start).
     pub dt_s: F64v,
-    /// State at apoapsis (the start state for a non-elliptic lane).
+    /// State at apoapsis (the start state for a non-elliptic or two-body lane).
     pub r: V3,
     pub v: V3,
+    /// Lanes that fell back to the two-body apoapsis (see `FALLBACK_FRACTION`).
+    pub two_body: F64v,
 }
 
 #[inline(always)]
@@ -64,8 +73,9 @@ fn rk4(p: &Planet, r: V3, v: V3, h: F64v) -> (V3, V3) {
     )
 }
 
-/// Coast every lane from (r0, v0) to its first apoapsis.
-pub fn to_apoapsis(p: &Planet, r0: V3, v0: V3) -> Apoapsis {
+/// Coast every lane from (r0, v0) to its first apoapsis in `steps` RK4 steps (then the
+/// Newton refinement).
+pub fn to_apoapsis(p: &Planet, r0: V3, v0: V3, steps: usize) -> Apoapsis {
     let mu = F64v::splat(p.mu_km3_s2);
     let rn = r0.norm();
     let energy = F64v::HALF * v0.norm2() - mu / rn;
@@ -85,12 +95,11 @@ pub fn to_apoapsis(p: &Planet, r0: V3, v0: V3) -> Apoapsis {
         .max(F64v::splat(1e-6));
     let asinh = |x: F64v| (x + x.mul_add(x, F64v::ONE).sqrt()).ln();
     let w0 = asinh(k * e0);
-    let dw =
-        (asinh(k * F64v::splat(std::f64::consts::PI)) - w0) * F64v::splat(1.0 / COAST_STEPS as f64);
+    let dw = (asinh(k * F64v::splat(std::f64::consts::PI)) - w0) * F64v::splat(1.0 / steps as f64);
     let (mut r, mut v, mut t) = (r0, v0, F64v::ZERO);
     let (mut e_a, mut sin_a) = (e0, e0.sin());
-    for step in 1..=COAST_STEPS {
-        let e_b = if step == COAST_STEPS {
+    for step in 1..=steps {
+        let e_b = if step == steps {
             F64v::splat(std::f64::consts::PI)
         } else {
             dw.mul_add(F64v::splat(step as f64), w0).sinh() / k
@@ -107,10 +116,24 @@ pub fn to_apoapsis(p: &Planet, r0: V3, v0: V3) -> Apoapsis {
         (r, v) = rk4(p, r, v, h);
         t += h;
     }
+    // The zonal correction is about 1 % of the apoapsis at most; a coast further than
+    // `FALLBACK_FRACTION` from the two-body apoapsis (or non-finite) is a near-parabolic
+    // orbit the fixed steps could not follow: that lane takes the two-body values.
+    let ra_kepler = a * (F64v::ONE + ecc);
+    let t_kepler = (F64v::splat(std::f64::consts::PI) - e0 + ecc * e0.sin()) / n;
+    let ra = r.norm();
+    let sane = elliptic
+        & ra.is_finite()
+        & t.is_finite()
+        & (ra - ra_kepler)
+            .abs()
+            .simd_le(F64v::splat(FALLBACK_FRACTION) * ra_kepler);
+    let kepler = elliptic & !sane;
     Apoapsis {
-        radius_km: elliptic.select(r.norm(), F64v::splat(f64::INFINITY)),
-        dt_s: elliptic.select(t, F64v::splat(f64::NAN)),
-        r: V3::select(elliptic, r, r0),
-        v: V3::select(elliptic, v, v0),
+        radius_km: sane.select(ra, kepler.select(ra_kepler, F64v::splat(f64::INFINITY))),
+        dt_s: sane.select(t, kepler.select(t_kepler, F64v::splat(f64::NAN))),
+        r: V3::select(sane, r, r0),
+        v: V3::select(sane, v, v0),
+        two_body: kepler,
     }
 }

@@ -448,7 +448,7 @@ fn validation_coast_point_mass_matches_kepler() {
         let rn = a * (1.0 - e * c);
         let f = (mu * a).sqrt() / rn;
         let v0 = [-f * s, f * (1.0 - e * e).sqrt() * c, 0.0];
-        let got = coast::to_apoapsis(&p, V3::splat(r0), V3::splat(v0));
+        let got = coast::to_apoapsis(&p, V3::splat(r0), V3::splat(v0), coast::COAST_STEPS);
         let (r_got, t_got) = (got.radius_km.to_array()[0], got.dt_s.to_array()[0]);
         let n = (mu / (a * a * a)).sqrt();
         let t_ref = (std::f64::consts::PI - e0 + e * s) / n;
@@ -464,5 +464,32 @@ fn validation_coast_point_mass_matches_kepler() {
         };
         assert!(rel(r_got, ra) < tol, "ra {ra}: {r_got}");
         assert!(rel(t_got, t_ref) < tol, "ra {ra}: {t_got} vs {t_ref}");
+    }
+}
+
+#[test]
+fn validation_coast_near_parabolic_falls_back_to_two_body() {
+    // Skip-outs just below escape (apoapsis 1.8e7 to 1.8e9 km, beyond the sphere of influence) with
+    // J2 on and the predictors' 16 steps: the fixed steps cannot follow it, and the lane
+    // must come back finite and on the two-body apoapsis (within FALLBACK_FRACTION), never
+    // the garbage that broke FNPAG's bracketing (a 512 km "apoapsis" before the fallback).
+    let p = mars();
+    let r = 3396.2 + 131.1;
+    let v_esc = (2.0 * p.mu_km3_s2 / r).sqrt();
+    for (i, frac) in [0.9999, 0.99999, 0.999999].iter().enumerate() {
+        let v = v_esc * frac;
+        let (r0, v0) = ([r, 0.0, 0.0], [0.05 * v, v * (1.0f64 - 0.0025).sqrt(), 0.0]);
+        for steps in [coast::PREDICTOR_COAST_STEPS, coast::COAST_STEPS] {
+            let c = coast::to_apoapsis(&p, V3::splat(r0), V3::splat(v0), steps);
+            let got = c.radius_km.to_array()[0];
+            let energy = 0.5 * v * v - p.mu_km3_s2 / r;
+            let a = -p.mu_km3_s2 / (2.0 * energy);
+            println!(
+                "case {i}, {steps} steps: apoapsis {got:.1} km (a = {a:.1} km), two-body lane {}",
+                c.two_body.to_array()[0] != 0.0
+            );
+            assert!(got.is_finite() && c.dt_s.to_array()[0].is_finite());
+            assert!(got > r && got < 2.0 * a * 1.05, "{got}");
+        }
     }
 }

@@ -169,6 +169,7 @@ fn capture_orbit(cfg: &RunConfig, r: DVec3, v: DVec3) -> CaptureOrbit {
         &cfg.planet,
         V3::splat(r.to_array()),
         V3::splat(v.to_array()),
+        coast::COAST_STEPS,
     );
     let (ra, dt) = (apo.radius_km.to_array()[0], apo.dt_s.to_array()[0]);
     let there = Elements::from_rv(mu, DVec3::from(apo.r.lane(0)), DVec3::from(apo.v.lane(0)));

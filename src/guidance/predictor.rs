@@ -341,6 +341,15 @@ impl Lanes {
     }
 }
 
+/// An exited prediction waiting for its coast (zonal coasts fly in full vectors).
+struct Coasting<T> {
+    token: T,
+    r: [f64; 3],
+    v: [f64; 3],
+    duration_s: f64,
+    steps: u64,
+}
+
 /// Fly every queued job, and every follow-up that `deliver` returns for the same token,
 /// `lanes` (1..=4) at a time. `deliver(token, prediction)` is called once per job.
 #[allow(clippy::too_many_arguments)]
@@ -361,9 +370,11 @@ pub fn serve<A: DensityModel, T: Copy>(
     let iface = F64v::splat(r_iface);
     let t_max = F64v::splat(settings.max_time_s);
     let thin = F64v::splat(thin_radius_km(dy, settings.thin_density_kg_m3));
+    let zonal = settings.coast == CoastKind::Zonal;
     let mut v = Lanes::idle();
     let mut token: [Option<T>; LANES] = [None; LANES];
     let mut steps = [0u64; LANES];
+    let mut coasting: Vec<Coasting<T>> = Vec::with_capacity(LANES);
     loop {
         for lane in 0..k {
             if token[lane].is_none() {
@@ -376,7 +387,19 @@ pub fn serve<A: DensityModel, T: Copy>(
         }
         let active_flags: [bool; LANES] = std::array::from_fn(|i| token[i].is_some());
         if !active_flags.iter().any(|&a| a) {
-            return;
+            if coasting.is_empty() {
+                return;
+            }
+            coast_batch(
+                &dy.planet,
+                k,
+                &mut coasting,
+                mu,
+                radius,
+                &mut deliver,
+                queue,
+            );
+            continue;
         }
         let active = mask_of(active_flags);
         let adv = advance(dy, settings, limits, &mut v, active, thin);
@@ -404,12 +427,7 @@ pub fn serve<A: DensityModel, T: Copy>(
         if !done.any() {
             continue;
         }
-        let orbit = match settings.coast {
-            CoastKind::Zonal if exited.any() => {
-                coasted_orbit(&dy.planet, y1.r, y1.v, exited, mu, radius)
-            }
-            _ => exit_orbit(y1.r, y1.v, mu, radius),
-        };
+        let orbit = exit_orbit(y1.r, y1.v, mu, radius);
         let (ex, cr, tr) = (
             exited.to_bitmask(),
             crashed.to_bitmask(),
@@ -418,6 +436,19 @@ pub fn serve<A: DensityModel, T: Copy>(
         for lane in 0..k {
             let bit = 1 << lane;
             if done.to_bitmask() & bit == 0 {
+                continue;
+            }
+            let tk = token[lane].take().expect("finished slot has a token");
+            let duration_s = v.t.to_array()[lane];
+            if ex & bit != 0 && zonal {
+                // The slot is free at once; the result waits for a full vector of coasts.
+                coasting.push(Coasting {
+                    token: tk,
+                    r: y1.r.lane(lane),
+                    v: y1.v.lane(lane),
+                    duration_s,
+                    steps: steps[lane],
+                });
                 continue;
             }
             let end = if ex & bit != 0 {
@@ -435,7 +466,7 @@ pub fn serve<A: DensityModel, T: Copy>(
                     apoapsis_altitude_km: orbit.0.to_array()[lane],
                     periapsis_altitude_km: orbit.1.to_array()[lane],
                     orbit_normal: orbit.2.lane(lane),
-                    duration_s: v.t.to_array()[lane],
+                    duration_s,
                     steps: steps[lane],
                 }
             } else {
@@ -444,16 +475,68 @@ pub fn serve<A: DensityModel, T: Copy>(
                     apoapsis_altitude_km: f64::NEG_INFINITY,
                     periapsis_altitude_km: f64::NAN,
                     orbit_normal: [0.0; 3],
-                    duration_s: v.t.to_array()[lane],
+                    duration_s,
                     steps: steps[lane],
                 }
             };
-            let tk = token[lane].take().expect("finished slot has a token");
             if let Some(next) = deliver(tk, pred) {
                 v.load(lane, &next, settings.step_s);
                 token[lane] = Some(tk);
                 steps[lane] = 0;
             }
+        }
+        if coasting.len() >= k {
+            coast_batch(
+                &dy.planet,
+                k,
+                &mut coasting,
+                mu,
+                radius,
+                &mut deliver,
+                queue,
+            );
+        }
+    }
+}
+
+/// Coast the waiting exits (up to `k`, one vector), deliver their predictions and queue
+/// the follow-ups. A coast depends only on its own exit state, whatever shares the vector.
+fn coast_batch<T: Copy>(
+    p: &Planet,
+    k: usize,
+    coasting: &mut Vec<Coasting<T>>,
+    mu: F64v,
+    radius: F64v,
+    deliver: &mut impl FnMut(T, Prediction) -> Option<Job>,
+    queue: &mut VecDeque<(T, Job)>,
+) {
+    let n = coasting.len().min(k);
+    // Idle slots coast a benign far orbit; their result is not read.
+    let col = |f: fn(&Coasting<T>) -> [f64; 3], idle: [f64; 3]| {
+        let c: [[f64; 3]; LANES] =
+            std::array::from_fn(|i| if i < n { f(&coasting[i]) } else { idle });
+        V3::new(
+            F64v::new(c.map(|x| x[0])),
+            F64v::new(c.map(|x| x[1])),
+            F64v::new(c.map(|x| x[2])),
+        )
+    };
+    let r = col(|c| c.r, [1.0e5, 0.0, 0.0]);
+    let v = col(|c| c.v, [0.0, 0.6, 0.0]);
+    let apo = coast::to_apoapsis(p, r, v, coast::PREDICTOR_COAST_STEPS);
+    let (_, rp, normal) = exit_orbit(apo.r, apo.v, mu, radius);
+    let alt = apo.radius_km - radius;
+    for (i, c) in coasting.drain(..n).enumerate() {
+        let pred = Prediction {
+            end: PredictedEnd::Exited,
+            apoapsis_altitude_km: alt.to_array()[i],
+            periapsis_altitude_km: rp.to_array()[i],
+            orbit_normal: normal.lane(i),
+            duration_s: c.duration_s,
+            steps: c.steps,
+        };
+        if let Some(next) = deliver(c.token, pred) {
+            queue.push_back((c.token, next));
         }
     }
 }
@@ -541,26 +624,6 @@ fn advance<A: DensityModel>(
         t: t1,
         accepted,
     }
-}
-
-/// The zonal coast of the `exited` slots (the others keep their state: their result is not
-/// read): apoapsis altitude from the coast, periapsis and normal of the orbit there.
-fn coasted_orbit(
-    p: &Planet,
-    r: V3,
-    v: V3,
-    exited: F64v,
-    mu: F64v,
-    radius: F64v,
-) -> (F64v, F64v, V3) {
-    let parked = V3::splat([1.0e5, 0.0, 0.0]);
-    let apo = coast::to_apoapsis(
-        p,
-        V3::select(exited, r, parked),
-        V3::select(exited, v, V3::splat([0.0, 0.06, 0.0])),
-    );
-    let (_, rp, n) = exit_orbit(apo.r, apo.v, mu, radius);
-    (apo.radius_km - radius, rp, n)
 }
 
 /// Two-body apoapsis and periapsis altitudes and the unit orbit normal of the states (r, v):

@@ -36,22 +36,23 @@ fn regression_default_scenario_predguid() {
     // Re-pinned with the predictor's 12 s steps below 3e-6 kg/m^3 (issue 10): 494.77 ->
     // 495.46 km, exit 647.76 -> 647.46 s, 7,595 -> 5,173 predictor steps. Re-pinned with
     // the J2 coast to the real first apoapsis in summary and predictor (issue 9): 495.46 km
-    // (two-body) -> 496.28 km (coasted; PredGuid now aims at the real apoapsis), exit
+    // (two-body) -> 496.28 km (coasted, the predictors' 16-step coast; PredGuid now aims at
+    // the real apoapsis), exit
     // 647.46 -> 642.15 s, 106 -> 105 predictions.
     let s = run(&scenario(&[]), false).summary;
     assert_eq!(s.outcome, aerocap::engine::Outcome::TargetMatch);
     pin(
         "apoapsis_altitude_km",
         s.apoapsis_altitude_km.unwrap(),
-        496.2810031252834,
+        496.28106081535043,
     );
-    pin("exit_time_s", s.exit_time_s.unwrap(), 642.1524196696505);
+    pin("exit_time_s", s.exit_time_s.unwrap(), 642.1523948334255);
     pin("peak_g_load", s.peak_g_load, 4.72604425528889);
-    pin("heat_load_kj_cm2", s.heat_load_kj_cm2, 15.172878061078979);
+    pin("heat_load_kj_cm2", s.heat_load_kj_cm2, 15.172877973400654);
     pin(
         "time_to_apoapsis_s",
         s.time_to_apoapsis_s.unwrap(),
-        2509.2649993498767,
+        2509.2650805759217,
     );
     assert_eq!(s.phase_change_time_s, Some(281.0));
     assert_eq!(

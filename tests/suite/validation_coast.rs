@@ -141,3 +141,44 @@ fn validation_coast_two_body_reads_the_exit_orbit() {
         (s.apoapsis_altitude_km.unwrap() - (el.apoapsis_radius_km.unwrap() - R_MARS)).abs() < 1e-9
     );
 }
+
+#[test]
+fn validation_coast_predictor_steps() {
+    // The predictors' lighter coast (PREDICTOR_COAST_STEPS) on the same exits, against the
+    // independent reference: the guidance's apoapsis error stays far inside the 50 km
+    // target band near any target (measured: 1.5 m at 490 km, 42 m at 1,318 km, 0.24 km at
+    // 3,093 km, 21 km at 21,190 km, where the two-body reading is 5 / 14 / 24 / 203 km off).
+    use aerocap::kernels::{coast, Planet, V3};
+    let p = Planet {
+        radius_km: R_MARS,
+        mu_km3_s2: MU,
+        omega_rad_s: OMEGA,
+        j2: J2,
+        j3: 0.0,
+        j4: 0.0,
+    };
+    for (bank, s) in exits(&[]) {
+        let (r, v) = (s.final_position_km, s.final_velocity_km_s);
+        let (ra, dt) = reference_apoapsis(DVec3::from(r), DVec3::from(v), [J2, 0.0, 0.0]);
+        for steps in [8, 12, 16, 24, 32] {
+            let c = coast::to_apoapsis(&p, V3::splat(r), V3::splat(v), steps);
+            let (got, t) = (c.radius_km.to_array()[0], c.dt_s.to_array()[0]);
+            println!(
+                "bank {bank:6.2}: {steps:2} steps: apoapsis {:+.4} km, time {:+.3} s",
+                got - ra,
+                t - dt
+            );
+            if steps == coast::PREDICTOR_COAST_STEPS {
+                // 50 m up to 1,500 km of apoapsis, 0.2 % of the apoapsis altitude beyond.
+                let alt = ra - R_MARS;
+                let bound = if alt <= 1500.0 { 0.05 } else { 2e-3 * alt };
+                assert!((got - ra).abs() < bound, "bank {bank}: {} km", got - ra);
+                assert!(
+                    (t - dt).abs() < 2e-3 * dt.max(1000.0),
+                    "bank {bank}: {} s",
+                    t - dt
+                );
+            }
+        }
+    }
+}
