@@ -17,6 +17,12 @@ fn mix64(mut z: u64) -> u64 {
 /// parameters are dispersed, nor on the guidance law: two campaigns of one seed compare case
 /// by case.
 pub const STREAM_DENSITY_GM: u64 = 1;
+/// Accelerometer noise along a case's flight; its navigation draws use streams 3..=6.
+pub const STREAM_NAV_NOISE: u64 = 2;
+pub const STREAM_NAV_POSITION: u64 = 3;
+pub const STREAM_NAV_VELOCITY: u64 = 4;
+pub const STREAM_NAV_BIAS: u64 = 5;
+pub const STREAM_NAV_SCALE: u64 = 6;
 pub const STREAM_PARAMETER_BASE: u64 = 16;
 
 #[derive(Debug, Clone, PartialEq)]

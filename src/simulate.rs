@@ -43,6 +43,7 @@ pub fn case_from_scenario(s: &Scenario, cfg: &RunConfig, record: bool) -> CaseSp
         record,
         density_gm: None,
         trajectory_sink: None,
+        navigation: None,
     }
 }
 

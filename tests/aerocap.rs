@@ -17,6 +17,8 @@ mod fnpag_modes;
 mod inputs;
 #[path = "suite/lanes.rs"]
 mod lanes;
+#[path = "suite/navigation.rs"]
+mod navigation;
 #[path = "suite/predguid_parts.rs"]
 mod predguid_parts;
 #[path = "suite/regression.rs"]

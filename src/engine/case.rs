@@ -55,6 +55,23 @@ pub struct CaseSpec {
     pub density_gm: Option<GaussMarkov>,
     /// Stream the recorded trajectory to this sink instead of keeping it (`record` only).
     pub trajectory_sink: Option<super::record::SinkHandle>,
+    /// Navigation errors of the guidance's state (Monte Carlo); `None`: perfect navigation.
+    pub navigation: Option<NavigationErrors>,
+}
+
+/// One case's navigation errors (`super::navigation`): inertial frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NavigationErrors {
+    pub position_error_km: [f64; 3],
+    pub velocity_error_km_s: [f64; 3],
+    pub accel_bias_m_s2: [f64; 3],
+    /// Scale-factor error (fraction).
+    pub accel_scale: f64,
+    /// White noise per integration step, 1 sigma per axis.
+    pub accel_noise_m_s2: f64,
+    /// Noise stream: depends on (seed, case_id) only.
+    pub seed: u64,
+    pub case_id: u64,
 }
 
 /// First-order Gauss-Markov density perturbation in path length s:

@@ -8,6 +8,7 @@ use super::config::RunConfig;
 use super::events;
 use super::gauss_markov::GmLane;
 use super::lanes::{get, lanes_of, mask_of, set, Lanes};
+use super::navigation::NavLane;
 use super::pass::guidance_pass;
 use super::record::Trajectory;
 use super::summary::{summarize, ExitState, LaneEnd, LaneStatus};
@@ -62,6 +63,8 @@ pub(crate) struct Slot {
     pub predictor_steps: u64,
     /// The first located exit.
     pub exit: Option<ExitState>,
+    /// Navigation errors (None: the guidance reads the truth).
+    pub nav: Option<NavLane>,
     pub target_normal: DVec3,
 }
 
@@ -129,6 +132,7 @@ impl Group {
             predictor_steps: 0,
             exit: None,
             target_normal,
+            nav: c.navigation.map(NavLane::new),
         });
     }
 
@@ -204,6 +208,7 @@ impl Group {
             lanes.p.sin_bank = active.select(s, lanes.p.sin_bank);
             Some(a1)
         };
+        dead_reckoning(dy, lanes, &mut self.slots, active, h);
         let (mut y1, d0) = rk4::step_with_diagnostics(dy, &lanes.y, &lanes.p, h);
         counters.group_steps += 1;
         counters.group_derivative_evals += 4;
@@ -357,6 +362,26 @@ impl Group {
             if let Some(d) = ctx.done {
                 d.fetch_add(1, Ordering::Relaxed);
             }
+        }
+    }
+}
+
+/// Navigation errors grow over the step with the sensed acceleration at its start (only
+/// lanes that carry errors; the others read the truth).
+fn dead_reckoning(
+    dy: &Dynamics<'_, AtmosphereModel>,
+    lanes: &Lanes,
+    slots: &mut [Option<Slot>; LANES],
+    active: F64v,
+    h: F64v,
+) {
+    if !slots.iter().flatten().any(|s| s.nav.is_some()) {
+        return;
+    }
+    let (a_aero, _) = dy.aero_acceleration(&lanes.y, &lanes.p);
+    for lane in lanes_of(active) {
+        if let Some(nav) = slots[lane].as_mut().and_then(|s| s.nav.as_mut()) {
+            nav.advance(DVec3::from(a_aero.lane(lane)), get(h, lane));
         }
     }
 }

@@ -15,12 +15,13 @@ mod config;
 mod events;
 mod gauss_markov;
 mod lanes;
+mod navigation;
 mod pass;
 mod record;
 mod summary;
 
 pub use batch::{run_batch, run_batch_observed, run_batch_with_stats, BatchStats};
-pub use case::{BankProgram, CaseSpec, GaussMarkov};
+pub use case::{BankProgram, CaseSpec, GaussMarkov, NavigationErrors};
 pub use chunk::GROUPS_PER_CHUNK;
 pub use config::{RunConfig, RunConfigError, G0_M_S2};
 pub use record::{RowSink, SinkHandle, Trajectory, TrajectoryRow, STREAM_ROWS};

@@ -48,10 +48,11 @@ pub(crate) fn guidance_pass<A: DensityModel>(
                 if !at_pass[lane] {
                     continue;
                 }
-                let nav = g.lanes.nav(dy, lane, &a_aero);
+                let truth = g.lanes.nav(dy, lane, &a_aero);
                 let rate = get(g.lanes.act.rate_rad_s, lane);
-                row[lane] = Some((nav, rate));
                 let s = g.slots[lane].as_mut().expect("lane at a pass has a slot");
+                let nav = s.nav.as_ref().map_or(truth, |n| n.navigate(&truth, dy));
+                row[lane] = Some((nav, rate));
                 let guidance = s.guidance.as_mut().expect("lane at a pass has guidance");
                 if let Request::Predict(r) = guidance.begin(&nav) {
                     queue.push_back(((gi, lane), job(&nav, rate, r)));

@@ -1,8 +1,11 @@
 //! Drawing one case's truth from the scenario's `[dispersions]`.
 
-use crate::engine::{CaseSpec, GaussMarkov, RunConfig};
-use crate::rng::{CaseRng, STREAM_PARAMETER_BASE};
-use crate::scenario::{Dist, DistributionKind, PhysicalRange, Scenario};
+use crate::engine::{CaseSpec, GaussMarkov, NavigationErrors, RunConfig};
+use crate::rng::{
+    CaseRng, STREAM_NAV_BIAS, STREAM_NAV_POSITION, STREAM_NAV_SCALE, STREAM_NAV_VELOCITY,
+    STREAM_PARAMETER_BASE,
+};
+use crate::scenario::{DispersionsCfg, Dist, DistributionKind, PhysicalRange, Scenario};
 use crate::simulate::case_from_scenario;
 
 /// The drawn inputs of a case (what the dataset records).
@@ -17,6 +20,37 @@ pub struct Drawn {
     pub lift_to_drag_scale: f64,
     pub ballistic_coefficient_scale: f64,
     pub nose_radius_m: f64,
+    /// Navigation draws (0 when not dispersed): initial position and velocity knowledge error
+    /// magnitudes, accelerometer bias magnitude and scale-factor error.
+    pub nav_position_error_km: f64,
+    pub nav_velocity_error_m_s: f64,
+    pub accel_bias_m_s2: f64,
+    pub accel_scale: f64,
+}
+
+/// Three independent normal draws (one per axis) of `sigma` from stream `stream`.
+fn axes(seed: u64, case_id: u64, stream: u64, sigma: f64) -> [f64; 3] {
+    let mut rng = CaseRng::new(seed, case_id, stream);
+    std::array::from_fn(|_| sigma * rng.normal())
+}
+
+/// The case's navigation errors, one stream per quantity (`crate::rng`).
+fn navigation(d: &DispersionsCfg, seed: u64, case_id: u64) -> NavigationErrors {
+    let mut scale = CaseRng::new(seed, case_id, STREAM_NAV_SCALE);
+    NavigationErrors {
+        position_error_km: axes(seed, case_id, STREAM_NAV_POSITION, d.nav_position_sigma_km),
+        velocity_error_km_s: axes(
+            seed,
+            case_id,
+            STREAM_NAV_VELOCITY,
+            d.nav_velocity_sigma_m_s * 1e-3,
+        ),
+        accel_bias_m_s2: axes(seed, case_id, STREAM_NAV_BIAS, d.accel_bias_sigma_m_s2),
+        accel_scale: d.accel_scale_sigma * scale.normal(),
+        accel_noise_m_s2: d.accel_noise_sigma_m_s2,
+        seed,
+        case_id,
+    }
 }
 
 fn sample(rng: &mut CaseRng, d: Dist, truncation_sigmas: f64) -> f64 {
@@ -78,7 +112,9 @@ pub fn draw_case(
         lift_to_drag_scale: 1.0 + x[5],
         ballistic_coefficient_scale: 1.0 + x[6],
         nose_radius_m: c.vehicle.nose_radius_m,
+        ..Drawn::default()
     };
+    let mut drawn = drawn;
     let mut spec = case_from_scenario(&c, cfg, record);
     spec.density_scale = s.atmosphere.density_scale * drawn.density_bias;
     spec.lift_to_drag = s.vehicle.lift_to_drag * drawn.lift_to_drag_scale;
@@ -94,6 +130,15 @@ pub fn draw_case(
             seed,
             case_id,
         });
+    }
+    if d.navigation_dispersed() {
+        let n = navigation(d, seed, case_id);
+        let norm = |x: [f64; 3]| (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+        drawn.nav_position_error_km = norm(n.position_error_km);
+        drawn.nav_velocity_error_m_s = norm(n.velocity_error_km_s) * 1e3;
+        drawn.accel_bias_m_s2 = norm(n.accel_bias_m_s2);
+        drawn.accel_scale = n.accel_scale;
+        spec.navigation = Some(n);
     }
     (spec, drawn)
 }

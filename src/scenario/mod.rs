@@ -72,6 +72,23 @@ pub struct DispersionsCfg {
     pub nose_radius_distribution: DistributionKind,
     pub nose_radius_sigma_m: f64,
     pub nose_radius_half_width_m: f64,
+    /// Navigation errors (normal, 1 sigma per inertial axis; 0 = perfect navigation).
+    pub nav_position_sigma_km: f64,
+    pub nav_velocity_sigma_m_s: f64,
+    pub accel_bias_sigma_m_s2: f64,
+    pub accel_scale_sigma: f64,
+    pub accel_noise_sigma_m_s2: f64,
+}
+
+impl DispersionsCfg {
+    /// Whether any navigation error is dispersed.
+    pub fn navigation_dispersed(&self) -> bool {
+        self.nav_position_sigma_km > 0.0
+            || self.nav_velocity_sigma_m_s > 0.0
+            || self.accel_bias_sigma_m_s2 > 0.0
+            || self.accel_scale_sigma > 0.0
+            || self.accel_noise_sigma_m_s2 > 0.0
+    }
 }
 
 /// One parameter's distribution (additive draw around zero).

@@ -397,6 +397,40 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
         d.density_gm_correlation_length_km,
         "km",
     )?;
+    for (field, v, hi, unit) in [
+        (
+            "dispersions.nav_position_sigma_km",
+            d.nav_position_sigma_km,
+            100.0,
+            "km",
+        ),
+        (
+            "dispersions.nav_velocity_sigma_m_s",
+            d.nav_velocity_sigma_m_s,
+            100.0,
+            "m/s",
+        ),
+        (
+            "dispersions.accel_bias_sigma_m_s2",
+            d.accel_bias_sigma_m_s2,
+            1.0,
+            "m/s^2",
+        ),
+        (
+            "dispersions.accel_scale_sigma",
+            d.accel_scale_sigma,
+            0.1,
+            "(fraction)",
+        ),
+        (
+            "dispersions.accel_noise_sigma_m_s2",
+            d.accel_noise_sigma_m_s2,
+            1.0,
+            "m/s^2",
+        ),
+    ] {
+        Check::range(field, v, 0.0, hi, false, false, unit)?;
+    }
 
     let b = &s.budget;
     Check::positive("budget.earth_mu_km3_s2", b.earth_mu_km3_s2, "km^3/s^2")?;

@@ -50,4 +50,24 @@ pub const DRAWS: &[Field<CaseRef>] = &[
         "truth ballistic-coefficient factor (guidance keeps the nominal)"
     ),
     drawn!(nose_radius_m, "m", "truth nose radius"),
+    drawn!(
+        nav_position_error_km,
+        "km",
+        "navigation: initial position knowledge error magnitude (0: perfect navigation)"
+    ),
+    drawn!(
+        nav_velocity_error_m_s,
+        "m/s",
+        "navigation: initial velocity knowledge error magnitude"
+    ),
+    drawn!(
+        accel_bias_m_s2,
+        "m/s^2",
+        "navigation: accelerometer bias magnitude (inertial, constant)"
+    ),
+    drawn!(
+        accel_scale,
+        "-",
+        "navigation: accelerometer scale-factor error (fraction)"
+    ),
 ];
