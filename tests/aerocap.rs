@@ -19,6 +19,8 @@ mod inputs;
 mod lanes;
 #[path = "suite/navigation.rs"]
 mod navigation;
+#[path = "suite/planets.rs"]
+mod planets;
 #[path = "suite/predguid_parts.rs"]
 mod predguid_parts;
 #[path = "suite/regression.rs"]

@@ -18,12 +18,12 @@ pub const FUHRY_V_REF_FT_S: f64 = 10_000.0;
 /// Rn m, V m/s): Sutton & Graves 1971, the value AMAT uses for Mars.
 pub const SUTTON_GRAVES_MARS_K_SI: f64 = 1.9027e-4;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum HeatingModel {
     /// q = 865 / sqrt(Rn_ft) sqrt(rho/rho_SL) (V_ft_s / 1e4)^3.5  [Btu/ft^2/s]
     Fuhry,
-    /// q = k sqrt(rho / Rn) V^3  [W/m^2]
-    SuttonGraves,
+    /// q = k sqrt(rho / Rn) V^3  [W/m^2], k of the planet's gas (kg^0.5/m).
+    SuttonGraves { k_si: f64 },
 }
 
 impl HeatingModel {
@@ -37,9 +37,7 @@ impl HeatingModel {
                     * v_scale
                     * BTU_FT2_S_TO_W_CM2
             }
-            HeatingModel::SuttonGraves => {
-                SUTTON_GRAVES_MARS_K_SI / nose_radius_m.sqrt() * 1.0e9 / 1.0e4
-            }
+            HeatingModel::SuttonGraves { k_si } => k_si / nose_radius_m.sqrt() * 1.0e9 / 1.0e4,
         }
     }
 
@@ -50,7 +48,7 @@ impl HeatingModel {
         let base = coeff * rho.sqrt() * v3;
         match self {
             HeatingModel::Fuhry => base * v_km_s.sqrt(),
-            HeatingModel::SuttonGraves => base,
+            HeatingModel::SuttonGraves { .. } => base,
         }
     }
 }

@@ -226,7 +226,9 @@ fn validation_fuhry_heating_by_hand() {
         .to_array()[0];
     assert!(rel(got, expect) < 1e-13, "{got} vs {expect}");
     // Sutton-Graves: q = k sqrt(rho/Rn) V^3 (SI) in W/m^2 -> /1e4.
-    let sg = HeatingModel::SuttonGraves;
+    let sg = HeatingModel::SuttonGraves {
+        k_si: SUTTON_GRAVES_MARS_K_SI,
+    };
     let expect = 1.9027e-4 * (rho / rn_m).sqrt() * (v_km_s * 1000.0).powi(3) / 1e4;
     let got = sg
         .heat_flux_w_cm2(
@@ -243,7 +245,9 @@ fn validation_fuhry_vs_sutton_graves_ratio() {
     // READING.md: Fuhry runs 4-38 % hotter than Mars Sutton-Graves over 4-7 km/s.
     let ratio = |v: f64| {
         let f = HeatingModel::Fuhry;
-        let s = HeatingModel::SuttonGraves;
+        let s = HeatingModel::SuttonGraves {
+            k_si: SUTTON_GRAVES_MARS_K_SI,
+        };
         let q = |m: HeatingModel| {
             m.heat_flux_w_cm2(
                 F64v::splat(m.coefficient(1.125)),

@@ -121,6 +121,22 @@ pub fn cospar_thesis(interface_altitude_km: f64) -> Result<Cospar, RunConfigErro
     Ok(Cospar::try_new(bands, interface_altitude_km)?)
 }
 
+/// Density tables shipped in `data/atmosphere/`, named `builtin:<name>` in
+/// `atmosphere.table_file` (the planet files use them).
+pub const BUILTIN_TABLES: &[(&str, &str)] = &[(
+    "venus_gram_mean",
+    include_str!("../../data/atmosphere/venus_gram_mean.csv"),
+)];
+
+/// The text of a `builtin:<name>` table (None: a file path, or an unknown name).
+pub fn builtin_table(path: &str) -> Option<&'static str> {
+    let name = path.strip_prefix("builtin:")?;
+    BUILTIN_TABLES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
+}
+
 /// Parse a density table: CSV with a header naming `altitude_km,density_kg_m3` and
 /// optionally `temperature_k`, `speed_of_sound_m_s`; `#` starts a comment line.
 pub fn parse_table_csv(
@@ -185,10 +201,13 @@ impl RunConfig {
             AtmosphereKind::Cospar => AtmosphereModel::Cospar(cospar_thesis(iface)?),
             AtmosphereKind::Table => {
                 let path = s.atmosphere.table_file.clone();
-                let text = std::fs::read_to_string(&path).map_err(|e| RunConfigError::Table {
-                    path: path.clone(),
-                    message: e.to_string(),
-                })?;
+                let text = builtin_table(&path)
+                    .map(str::to_string)
+                    .map_or_else(|| std::fs::read_to_string(&path), Ok)
+                    .map_err(|e| RunConfigError::Table {
+                        path: path.clone(),
+                        message: e.to_string(),
+                    })?;
                 AtmosphereModel::Table(
                     parse_table_csv(&text, iface)
                         .map_err(|message| RunConfigError::Table { path, message })?,
@@ -216,7 +235,9 @@ impl RunConfig {
             atmosphere_enabled: s.atmosphere.enabled,
             heating: match s.heating.model {
                 HeatingKind::Fuhry => HeatingModel::Fuhry,
-                HeatingKind::SuttonGraves => HeatingModel::SuttonGraves,
+                HeatingKind::SuttonGraves => HeatingModel::SuttonGraves {
+                    k_si: s.heating.sutton_graves_k_si,
+                },
             },
             step_s: s.sim.step_s,
             max_time_s: s.sim.max_time_s,

@@ -62,14 +62,56 @@ fn merge(dst: &mut toml::Table, src: toml::Table, path: &str) -> Result<(), Scen
     Ok(())
 }
 
-/// Defaults <- user TOML text <- overrides, then type and range checks.
+/// The planets as data: `planet.name` -> its file (planet, atmosphere, heating tables).
+pub const PLANETS: &[(&str, &str)] = &[
+    ("mars", include_str!("../../data/planets/mars.toml")),
+    ("venus", include_str!("../../data/planets/venus.toml")),
+];
+
+/// `planet.name` as the user file or the last `--set planet.name=` gives it.
+fn planet_name(user: Option<&toml::Table>, sets: &[String]) -> Option<String> {
+    let from_sets = sets.iter().rev().find_map(|a| {
+        let (k, v) = a.split_once('=')?;
+        (k.trim() == "planet.name").then(|| v.trim().trim_matches('"').to_string())
+    });
+    from_sets.or_else(|| {
+        user?
+            .get("planet")?
+            .get("name")?
+            .as_str()
+            .map(str::to_string)
+    })
+}
+
+/// The planet file of `name`, or an error listing the known planets.
+fn planet_layer(name: &str) -> Result<toml::Table, ScenarioError> {
+    match PLANETS.iter().find(|(n, _)| *n == name) {
+        Some((_, text)) => parse_table(text),
+        None => Err(ScenarioError::range(
+            "planet.name",
+            format!("\"{name}\""),
+            &PLANETS
+                .iter()
+                .map(|(n, _)| format!("\"{n}\""))
+                .collect::<Vec<_>>()
+                .join(" | "),
+        )),
+    }
+}
+
+/// Defaults <- planet file (`planet.name`) <- user TOML text <- overrides, then type and
+/// range checks.
 pub fn parse_with_overrides(
     user_toml: Option<&str>,
     sets: &[String],
 ) -> Result<Scenario, ScenarioError> {
     let mut base = defaults()?;
-    if let Some(text) = user_toml {
-        merge(&mut base, parse_table(text)?, "")?;
+    let user = user_toml.map(parse_table).transpose()?;
+    if let Some(name) = planet_name(user.as_ref(), sets) {
+        merge(&mut base, planet_layer(&name)?, "")?;
+    }
+    if let Some(u) = user {
+        merge(&mut base, u, "")?;
     }
     for arg in sets {
         apply_override(&mut base, arg)?;

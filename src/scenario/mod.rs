@@ -210,6 +210,8 @@ pub struct Entry {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlanetCfg {
+    /// `data/planets/<name>.toml` is merged over the default before the user's keys.
+    pub name: String,
     pub radius_km: f64,
     pub mu_km3_s2: f64,
     pub rotation_rate_rad_s: f64,
@@ -259,6 +261,8 @@ pub enum HeatingKind {
 #[serde(deny_unknown_fields)]
 pub struct HeatingCfg {
     pub model: HeatingKind,
+    /// Sutton-Graves constant of the planet's gas, kg^0.5/m (model = "sutton-graves").
+    pub sutton_graves_k_si: f64,
 }
 
 /// `guidance.mode` for the two open-loop programs; any other mode names a closed-loop law

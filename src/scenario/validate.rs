@@ -302,6 +302,16 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
         "deg",
     )?;
 
+    Check::range(
+        "heating.sutton_graves_k_si",
+        s.heating.sutton_graves_k_si,
+        0.0,
+        1e-2,
+        true,
+        false,
+        "kg^0.5/m",
+    )?;
+
     let c = &s.constraints;
     Check::positive("constraints.max_g_load", c.max_g_load, "g")?;
     Check::positive(
