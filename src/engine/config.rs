@@ -123,10 +123,16 @@ pub fn cospar_thesis(interface_altitude_km: f64) -> Result<Cospar, RunConfigErro
 
 /// Density tables shipped in `data/atmosphere/`, named `builtin:<name>` in
 /// `atmosphere.table_file` (the planet files use them).
-pub const BUILTIN_TABLES: &[(&str, &str)] = &[(
-    "venus_gram_mean",
-    include_str!("../../data/atmosphere/venus_gram_mean.csv"),
-)];
+pub const BUILTIN_TABLES: &[(&str, &str)] = &[
+    (
+        "venus_gram_mean",
+        include_str!("../../data/atmosphere/venus_gram_mean.csv"),
+    ),
+    (
+        "earth_gram_mean",
+        include_str!("../../data/atmosphere/earth_gram_mean.csv"),
+    ),
+];
 
 /// The text of a `builtin:<name>` table (None: a file path, or an unknown name).
 pub fn builtin_table(path: &str) -> Option<&'static str> {

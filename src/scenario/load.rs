@@ -66,6 +66,7 @@ fn merge(dst: &mut toml::Table, src: toml::Table, path: &str) -> Result<(), Scen
 pub const PLANETS: &[(&str, &str)] = &[
     ("mars", include_str!("../../data/planets/mars.toml")),
     ("venus", include_str!("../../data/planets/venus.toml")),
+    ("earth", include_str!("../../data/planets/earth.toml")),
 ];
 
 /// `planet.name` as the user file or the last `--set planet.name=` gives it.
