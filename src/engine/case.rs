@@ -67,8 +67,9 @@ pub struct NavigationErrors {
     pub accel_bias_m_s2: [f64; 3],
     /// Scale-factor error (fraction).
     pub accel_scale: f64,
-    /// White noise per integration step, 1 sigma per axis.
-    pub accel_noise_m_s2: f64,
+    /// Accelerometer white noise as a velocity random walk, 1 sigma per axis: after t the
+    /// velocity error from it has sigma = this x sqrt(t), whatever the integration step.
+    pub velocity_random_walk_m_s_sqrt_s: f64,
     /// Noise stream: depends on (seed, case_id) only.
     pub seed: u64,
     pub case_id: u64,

@@ -3,9 +3,11 @@
 //!
 //! Model (inertial frame, per case): an initial knowledge error dr0, dv0 at entry, then
 //! dead reckoning with an accelerometer of bias b (a constant inertial vector: a body-fixed
-//! bias rotating with the bank is not modelled), scale-factor error s and white noise n
-//! (per integration step): the sensed acceleration is a_m = (1 + s) a + b + n, and the
-//! navigated state integrates its error, dv' = s a + b + n, dr' = dv (gravity-gradient error
+//! bias rotating with the bank is not modelled), scale-factor error s and white noise n of
+//! velocity random walk N (m/s/sqrt(s)): over a step h, n = N / sqrt(h) w with w ~ N(0, 1)
+//! per axis, so the velocity error it leaves grows as N sqrt(t) whatever the step. The sensed
+//! acceleration is a_m = (1 + s) a + b + n, and the navigated state integrates its error,
+//! dv' = s a + b + n, dr' = dv (gravity-gradient error
 //! dynamics, ~(mu/r^3) t^2 ~ 30 % of dr over a 10-minute pass, are neglected).
 
 use super::case::NavigationErrors;
@@ -41,8 +43,9 @@ impl NavLane {
 
     /// Dead reckoning over a step of `h_s` with the truth's sensed acceleration `a`.
     pub fn advance(&mut self, a_km_s2: DVec3, h_s: f64) {
-        let sigma = self.spec.accel_noise_m_s2 * 1e-3;
-        self.noise_km_s2 = if sigma > 0.0 {
+        let vrw = self.spec.velocity_random_walk_m_s_sqrt_s * 1e-3;
+        let sigma = vrw / h_s.sqrt();
+        self.noise_km_s2 = if vrw > 0.0 && h_s > 0.0 {
             DVec3::new(self.rng.normal(), self.rng.normal(), self.rng.normal()) * sigma
         } else {
             DVec3::ZERO
@@ -81,7 +84,7 @@ mod tests {
             velocity_error_km_s: [1e-3, 0.0, -2e-3],
             accel_bias_m_s2: [2e-3, -1e-3, 5e-4],
             accel_scale: 1e-3,
-            accel_noise_m_s2: 0.0,
+            velocity_random_walk_m_s_sqrt_s: 0.0,
             seed: 1,
             case_id: 2,
         }
@@ -122,28 +125,30 @@ mod tests {
 
     #[test]
     fn validation_accelerometer_noise_is_a_velocity_random_walk() {
-        // White noise sigma per step h: after N steps each velocity axis has variance
-        // N (sigma h)^2; over 400 independent cases the sample variance is within 15 %
-        // (the relative standard error of a variance from 1,200 normal samples is 4 %).
-        let (sigma, h, n_steps) = (1e-3, 0.5, 200);
-        let mut sum2 = 0.0;
-        let cases = 400;
-        for case_id in 0..cases {
-            let mut s = spec();
-            s.position_error_km = [0.0; 3];
-            s.velocity_error_km_s = [0.0; 3];
-            s.accel_bias_m_s2 = [0.0; 3];
-            s.accel_scale = 0.0;
-            s.accel_noise_m_s2 = sigma;
-            s.case_id = case_id;
-            let mut n = NavLane::new(s);
-            for _ in 0..n_steps {
-                n.advance(DVec3::ZERO, h);
+        // Random walk N: after t = n h each velocity axis has variance N^2 t, whatever h; over
+        // 400 independent cases the sample variance is within 15 % (the relative standard
+        // error of a variance from 1,200 normal samples is 4 %), at two step sizes.
+        for (h, n_steps) in [(0.5, 200), (0.125, 800)] {
+            let sigma = 1e-3;
+            let mut sum2 = 0.0;
+            let cases = 400;
+            for case_id in 0..cases {
+                let mut s = spec();
+                s.position_error_km = [0.0; 3];
+                s.velocity_error_km_s = [0.0; 3];
+                s.accel_bias_m_s2 = [0.0; 3];
+                s.accel_scale = 0.0;
+                s.velocity_random_walk_m_s_sqrt_s = sigma;
+                s.case_id = case_id;
+                let mut n = NavLane::new(s);
+                for _ in 0..n_steps {
+                    n.advance(DVec3::ZERO, h);
+                }
+                sum2 += n.dv_km_s.length_squared();
             }
-            sum2 += n.dv_km_s.length_squared();
+            let var = sum2 / (3 * cases) as f64;
+            let want = (sigma * 1e-3).powi(2) * h * n_steps as f64;
+            assert!((var / want - 1.0).abs() < 0.15, "h {h}: {var} vs {want}");
         }
-        let var = sum2 / (3 * cases) as f64;
-        let want = n_steps as f64 * (sigma * 1e-3 * h).powi(2);
-        assert!((var / want - 1.0).abs() < 0.15, "{var} vs {want}");
     }
 }

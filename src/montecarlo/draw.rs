@@ -47,7 +47,7 @@ fn navigation(d: &DispersionsCfg, seed: u64, case_id: u64) -> NavigationErrors {
         ),
         accel_bias_m_s2: axes(seed, case_id, STREAM_NAV_BIAS, d.accel_bias_sigma_m_s2),
         accel_scale: d.accel_scale_sigma * scale.normal(),
-        accel_noise_m_s2: d.accel_noise_sigma_m_s2,
+        velocity_random_walk_m_s_sqrt_s: d.velocity_random_walk_m_s_sqrt_s,
         seed,
         case_id,
     }

@@ -77,7 +77,7 @@ pub struct DispersionsCfg {
     pub nav_velocity_sigma_m_s: f64,
     pub accel_bias_sigma_m_s2: f64,
     pub accel_scale_sigma: f64,
-    pub accel_noise_sigma_m_s2: f64,
+    pub velocity_random_walk_m_s_sqrt_s: f64,
 }
 
 impl DispersionsCfg {
@@ -87,7 +87,7 @@ impl DispersionsCfg {
             || self.nav_velocity_sigma_m_s > 0.0
             || self.accel_bias_sigma_m_s2 > 0.0
             || self.accel_scale_sigma > 0.0
-            || self.accel_noise_sigma_m_s2 > 0.0
+            || self.velocity_random_walk_m_s_sqrt_s > 0.0
     }
 }
 

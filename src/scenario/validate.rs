@@ -433,10 +433,10 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
             "(fraction)",
         ),
         (
-            "dispersions.accel_noise_sigma_m_s2",
-            d.accel_noise_sigma_m_s2,
+            "dispersions.velocity_random_walk_m_s_sqrt_s",
+            d.velocity_random_walk_m_s_sqrt_s,
             1.0,
-            "m/s^2",
+            "m/s/sqrt(s)",
         ),
     ] {
         Check::range(field, v, 0.0, hi, false, false, unit)?;

@@ -38,7 +38,7 @@ fn regression_navigation_errors_degrade_targeting_and_vanish_when_off() {
     let nav = campaign(&[
         "dispersions.nav_velocity_sigma_m_s=5",
         "dispersions.accel_bias_sigma_m_s2=5e-3",
-        "dispersions.accel_noise_sigma_m_s2=1e-3",
+        "dispersions.velocity_random_walk_m_s_sqrt_s=1e-3",
     ]);
     let q = &nav.apoapsis_error_km;
     let (p1, p50, p99) = (q.p1.unwrap(), q.p50.unwrap(), q.p99.unwrap());
@@ -49,6 +49,6 @@ fn regression_navigation_errors_degrade_targeting_and_vanish_when_off() {
     assert!(p99 - p1 > 5.0, "no visible effect");
     // Pinned (this engine's numbers, seed 11): any change to the navigation model shows.
     assert_eq!(nav.target_matches, 60);
-    assert!(rel(p1, -50.96651294833146) < 1e-9, "{p1}");
-    assert!(rel(p99, 57.90214558472074) < 1e-9, "{p99}");
+    assert!(rel(p1, -50.963646336379995) < 1e-9, "{p1}");
+    assert!(rel(p99, 57.8878163815683) < 1e-9, "{p99}");
 }
