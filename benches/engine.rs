@@ -113,7 +113,8 @@ fn targeting_state(s: &Scenario) -> ([f64; 3], [f64; 3], f64) {
 fn guidance(c: &mut Criterion) {
     use aerocap::guidance::predguid::{Corrector, PredGuidParams, Step};
     use aerocap::guidance::predictor::{
-        predict_all, BankProfile, Job, PredictionRequest, PredictorSettings, VehicleModel,
+        predict_all, BankProfile, Job, PredictionRequest, PredictorSettings, StepTiers,
+        VehicleModel,
     };
     let (s, cfg) = setup();
     let pg = PredGuidParams::from_scenario(&s).unwrap();
@@ -129,8 +130,7 @@ fn guidance(c: &mut Criterion) {
         max_time_s: pg.predictor.max_time_s,
         actuator_step_s: 0.5,
         adaptive: None,
-        thin_density_kg_m3: 0.0, // the fixed step everywhere
-        thin_step_s: 1.0,
+        tiers: StepTiers::NONE, // the fixed step everywhere
         coast: aerocap::scenario::CoastKind::Zonal,
     };
     let (r, v, speed) = targeting_state(&s);

@@ -21,6 +21,7 @@
 use crate::scenario::rules::{check_table, Rule};
 use crate::scenario::{from_table, CoastKind, ScenarioError};
 use aerocap_kernels::actuator::{slew, BankLimits, BankState, Via};
+use aerocap_kernels::AtmosphereModel;
 use aerocap_kernels::{
     coast, rk4, rk45, DensityModel, Dynamics, F64v, LaneParams, Planet, State, LANES, V3,
 };
@@ -38,10 +39,8 @@ pub struct PredictorSettings {
     pub actuator_step_s: f64,
     /// Adaptive Dormand-Prince 5(4) when set (else fixed-step RK4).
     pub adaptive: Option<Adaptive>,
-    /// Fixed step only: where the guidance model's density is below `thin_density_kg_m3`,
-    /// steps of `thin_step_s` (0 density: off).
-    pub thin_density_kg_m3: f64,
-    pub thin_step_s: f64,
+    /// Fixed step only: the step by altitude (see [`StepTiers`]).
+    pub tiers: StepTiers,
     /// After exit: the run's coast (`sim.coast`), set by the engine, not by a law.
     pub coast: CoastKind,
 }
@@ -68,6 +67,9 @@ pub struct PredictorTable {
     pub max_step_s: f64,
     pub thin_density_kg_m3: f64,
     pub thin_step_s: f64,
+    /// p of the density-scaled step between them (0: `step_s` below the thin density,
+    /// `thin_step_s` above; see [`StepTiers`]).
+    pub density_step_exponent: f64,
 }
 
 /// One range per key of the predictor sub-table.
@@ -79,6 +81,7 @@ pub const PREDICTOR_RULES: &[Rule] = &[
     Rule::closed("max_step_s", 1e-3, 600.0, "s"),
     Rule::closed("thin_density_kg_m3", 0.0, 1.0, "kg/m^3 (0 = off)"),
     Rule::closed("thin_step_s", 1e-3, 600.0, "s"),
+    Rule::closed("density_step_exponent", 0.0, 1.0, "- (0 = two steps)"),
 ];
 
 /// Position tolerance per unit velocity tolerance, s: an error of 1 mm/s for 1000 s.
@@ -108,7 +111,13 @@ impl PredictorTable {
         from_table(&prefix, table)
     }
 
-    pub fn settings(&self) -> PredictorSettings {
+    /// The settings, the fixed step's tiers placed on the nominal `atmosphere` (None: no
+    /// tiers, `step_s` everywhere).
+    pub fn settings(&self, atmosphere: Option<&AtmosphereModel>) -> PredictorSettings {
+        let tiers = match atmosphere {
+            Some(a) if self.tolerance_km_s == 0.0 => StepTiers::new(self, a),
+            _ => StepTiers::NONE,
+        };
         PredictorSettings {
             step_s: self.step_s,
             max_time_s: self.max_time_s,
@@ -118,20 +127,91 @@ impl PredictorTable {
                 position_tolerance_km: self.tolerance_km_s * POSITION_PER_VELOCITY_TOLERANCE_S,
                 max_step_s: self.max_step_s,
             }),
-            thin_density_kg_m3: self.thin_density_kg_m3,
-            thin_step_s: self.thin_step_s,
+            tiers,
             coast: CoastKind::Zonal,
         }
     }
 }
 
-/// Radius above which the nominal model's density stays below `rho_kg_m3`, km (bisection to
-/// 1 m; density falls with altitude): +inf when off or never reached below the interface.
-fn thin_radius_km<A: DensityModel>(dy: &Dynamics<'_, A>, rho_kg_m3: f64) -> f64 {
-    let top = dy.atmosphere.interface_altitude_km();
-    let rho = |h: f64| dy.atmosphere.density_scalar_kg_m3(h);
-    if rho_kg_m3 <= 0.0 || rho(top) >= rho_kg_m3 {
-        return f64::INFINITY;
+/// Most tiers of a density-scaled fixed step.
+pub const MAX_STEP_TIERS: usize = 8;
+/// Smallest ratio of one tier's step to the one below (fewer, coarser tiers beyond that).
+const MIN_TIER_RATIO: f64 = 1.189_207_115_002_721; // 2^(1/4)
+
+/// The fixed step of a prediction by altitude: RK4's local error grows as h^5 times the drag
+/// (proportional to the density), so the step can grow as the density falls, to
+/// h(rho) = thin_step_s (thin_density / rho)^p, held within [step_s, thin_step_s]. The rule
+/// is applied in tiers: tier k flies h_k from the altitude where the nominal model's density
+/// falls to the density at which the rule reaches h_k (a lane in a tier flies no longer a
+/// step than the rule at its density), steps growing by at least 2^(1/4) per tier. p = 0:
+/// one tier, `thin_step_s` above the thin density. Altitude profile of the nominal model
+/// (the estimated density factor moves the rule by its p-th root: ignored).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepTiers {
+    /// Floor altitude of each tier, increasing, km.
+    pub floor_altitude_km: [f64; MAX_STEP_TIERS],
+    pub step_s: [f64; MAX_STEP_TIERS],
+    pub len: usize,
+}
+
+impl StepTiers {
+    pub const NONE: StepTiers = StepTiers {
+        floor_altitude_km: [f64::INFINITY; MAX_STEP_TIERS],
+        step_s: [0.0; MAX_STEP_TIERS],
+        len: 0,
+    };
+
+    fn new<A: DensityModel>(t: &PredictorTable, atmosphere: &A) -> StepTiers {
+        let mut tiers = StepTiers::NONE;
+        if t.thin_density_kg_m3 <= 0.0 || t.thin_step_s <= t.step_s {
+            return tiers;
+        }
+        let p = t.density_step_exponent;
+        let mut steps = vec![t.thin_step_s];
+        if p > 0.0 {
+            let span = t.thin_step_s / t.step_s;
+            let n = (span.ln() / MIN_TIER_RATIO.ln())
+                .floor()
+                .clamp(1.0, MAX_STEP_TIERS as f64) as i32;
+            let ratio = span.powf(1.0 / n as f64);
+            steps = (1..=n).map(|k| t.step_s * ratio.powi(k)).collect();
+            steps[n as usize - 1] = t.thin_step_s;
+        }
+        for h in steps {
+            // Density at which the rule reaches h (p = 0: the thin density).
+            let rho = if p > 0.0 {
+                t.thin_density_kg_m3 * (t.thin_step_s / h).powf(1.0 / p)
+            } else {
+                t.thin_density_kg_m3
+            };
+            if let Some(alt) = altitude_below_density_km(atmosphere, rho) {
+                tiers.floor_altitude_km[tiers.len] = alt;
+                tiers.step_s[tiers.len] = h;
+                tiers.len += 1;
+            }
+        }
+        tiers
+    }
+
+    /// Each lane's step at altitude `altitude_km` (`base_s` below every tier).
+    #[inline(always)]
+    pub fn step_s(&self, altitude_km: F64v, base_s: f64) -> F64v {
+        let mut h = F64v::splat(base_s);
+        for k in 0..self.len {
+            let above = altitude_km.simd_ge(F64v::splat(self.floor_altitude_km[k]));
+            h = above.select(F64v::splat(self.step_s[k]), h);
+        }
+        h
+    }
+}
+
+/// Altitude above which the nominal model's density stays below `rho_kg_m3`, km (bisection
+/// to 1 m; density falls with altitude): None when never reached below the interface.
+fn altitude_below_density_km<A: DensityModel>(atmosphere: &A, rho_kg_m3: f64) -> Option<f64> {
+    let top = atmosphere.interface_altitude_km();
+    let rho = |h: f64| atmosphere.density_scalar_kg_m3(h);
+    if rho(top) >= rho_kg_m3 {
+        return None;
     }
     let (mut lo, mut hi) = (0.0, top);
     while hi - lo > 1e-3 {
@@ -142,7 +222,7 @@ fn thin_radius_km<A: DensityModel>(dy: &Dynamics<'_, A>, rho_kg_m3: f64) -> f64 
             lo = mid;
         }
     }
-    dy.planet.radius_km + hi
+    Some(hi)
 }
 
 /// Step-size control: the standard safety factor and growth limits (Hairer, Norsett &
@@ -375,7 +455,6 @@ pub fn serve<A: DensityModel, T: Copy>(
     let e_floor = F64v::splat(-dy.planet.mu_km3_s2 / r_iface);
     let iface = F64v::splat(r_iface);
     let t_max = F64v::splat(settings.max_time_s);
-    let thin = F64v::splat(thin_radius_km(dy, settings.thin_density_kg_m3));
     let zonal = settings.coast == CoastKind::Zonal;
     let mut v = Lanes::idle();
     let mut token: [Option<T>; LANES] = [None; LANES];
@@ -408,7 +487,7 @@ pub fn serve<A: DensityModel, T: Copy>(
             continue;
         }
         let active = mask_of(active_flags);
-        let adv = advance(dy, settings, limits, &mut v, active, thin);
+        let adv = advance(dy, settings, limits, &mut v, active, radius);
         counters.group_steps += 1;
 
         let (y1, t1, accepted) = (adv.y, adv.t, active & adv.accepted);
@@ -564,14 +643,13 @@ fn advance<A: DensityModel>(
     limits: BankLimits,
     v: &mut Lanes,
     active: F64v,
-    thin_radius_km: F64v,
+    radius_km: F64v,
 ) -> Advanced {
     let ideal = limits.is_ideal();
     let mut h = match settings.adaptive {
-        None => v.y.r.norm().simd_ge(thin_radius_km).select(
-            F64v::splat(settings.thin_step_s),
-            F64v::splat(settings.step_s),
-        ),
+        None => settings
+            .tiers
+            .step_s(v.y.r.norm() - radius_km, settings.step_s),
         Some(a) => v.h.min(F64v::splat(a.max_step_s)),
     };
     let before = v.t.simd_lt(v.switch);

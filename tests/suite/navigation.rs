@@ -34,7 +34,7 @@ fn regression_navigation_errors_degrade_targeting_and_vanish_when_off() {
     // Velocity knowledge of 5 m/s (1 sigma per axis) and a 5e-3 m/s^2 bias: the navigated
     // energy is off by v dv ~ 0.03 km^2/s^2, which PredGuid converts into an apoapsis error
     // of the order of the 500 km orbit's d(ra)/dE ~ 2 a^2/mu ~ 600 km per km^2/s^2, i.e. tens
-    // of km: the spread must show it (measured: p1 / p99 -51.0 / +57.9 km, 60 of 64 matches).
+    // of km: the spread must show it (measured: p1 / p99 -51.0 / +57.8 km, 60 of 64 matches).
     let nav = campaign(&[
         "dispersions.nav_velocity_sigma_m_s=5",
         "dispersions.accel_bias_sigma_m_s2=5e-3",
@@ -49,6 +49,6 @@ fn regression_navigation_errors_degrade_targeting_and_vanish_when_off() {
     assert!(p99 - p1 > 5.0, "no visible effect");
     // Pinned (this engine's numbers, seed 11): any change to the navigation model shows.
     assert_eq!(nav.target_matches, 60);
-    assert!(rel(p1, -50.963646336379995) < 1e-9, "{p1}");
-    assert!(rel(p99, 57.8878163815683) < 1e-9, "{p99}");
+    assert!(rel(p1, -51.01270467478141) < 1e-9, "{p1}");
+    assert!(rel(p99, 57.80927538127764) < 1e-9, "{p99}");
 }

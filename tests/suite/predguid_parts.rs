@@ -4,7 +4,7 @@
 use crate::common::*;
 use aerocap::guidance::predguid::{Corrector, PredGuidParams, Step};
 use aerocap::guidance::predictor::{
-    predict_all, BankProfile, Job, PredictionRequest, PredictorSettings, VehicleModel,
+    predict_all, BankProfile, Job, PredictionRequest, PredictorSettings, StepTiers, VehicleModel,
 };
 use aerocap::kernels::{BankLimits, Dynamics};
 
@@ -154,8 +154,7 @@ fn validation_predictor_matches_the_truth_integration() {
             max_time_s: 1500.0,
             actuator_step_s: 0.5,
             adaptive: None,
-            thin_density_kg_m3: 0.0, // the fixed step everywhere
-            thin_step_s: 1.0,
+            tiers: StepTiers::NONE, // the fixed step everywhere
             coast: aerocap::scenario::CoastKind::Zonal,
         };
         predict_all(&dy, &set, BankLimits::IDEAL, 4, &[job]).0[0]

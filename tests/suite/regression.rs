@@ -38,25 +38,27 @@ fn regression_default_scenario_predguid() {
     // the J2 coast to the real first apoapsis in summary and predictor (issue 9): 495.46 km
     // (two-body) -> 496.28 km (coasted, the predictors' 16-step coast; PredGuid now aims at
     // the real apoapsis), exit
-    // 647.46 -> 642.15 s, 106 -> 105 predictions.
+    // 647.46 -> 642.15 s, 106 -> 105 predictions. Re-pinned with the density-scaled predictor
+    // step (issue 10: 4 s at 23 km up to 20 s above 78 km): 496.281 -> 496.328 km, exit
+    // 642.152 -> 642.132 s, 5,108 -> 2,556 predictor steps.
     let s = run(&scenario(&[]), false).summary;
     assert_eq!(s.outcome, aerocap::engine::Outcome::TargetMatch);
     pin(
         "apoapsis_altitude_km",
         s.apoapsis_altitude_km.unwrap(),
-        496.28106081535043,
+        496.32794206926746,
     );
-    pin("exit_time_s", s.exit_time_s.unwrap(), 642.1523948334255);
+    pin("exit_time_s", s.exit_time_s.unwrap(), 642.1322129220223);
     pin("peak_g_load", s.peak_g_load, 4.72604425528889);
-    pin("heat_load_kj_cm2", s.heat_load_kj_cm2, 15.172877973400654);
+    pin("heat_load_kj_cm2", s.heat_load_kj_cm2, 15.172806724353194);
     pin(
         "time_to_apoapsis_s",
         s.time_to_apoapsis_s.unwrap(),
-        2509.2650805759217,
+        2509.3310834136164,
     );
     assert_eq!(s.phase_change_time_s, Some(281.0));
     assert_eq!(
         (s.bank_reversals, s.guidance_predictions, s.predictor_steps),
-        (3, 105, 5108)
+        (3, 105, 2556)
     );
 }

@@ -9,7 +9,8 @@
 use crate::common::*;
 use aerocap::engine::{run_batch, RunConfig};
 use aerocap::guidance::predictor::{
-    predict_all, BankProfile, Job, PredictedEnd, PredictionRequest, PredictorSettings, VehicleModel,
+    predict_all, BankProfile, Job, PredictedEnd, PredictionRequest, PredictorSettings, StepTiers,
+    VehicleModel,
 };
 use aerocap::kernels::{BankLimits, Dynamics};
 use aerocap::simulate::case_from_scenario;
@@ -99,8 +100,7 @@ fn check_law(law: &str, bound_km: f64) {
         max_time_s: settings.max_time_s,
         actuator_step_s: reference_step_s,
         adaptive: None,
-        thin_density_kg_m3: 0.0, // the fixed step everywhere
-        thin_step_s: 1.0,
+        tiers: StepTiers::NONE, // the fixed step everywhere
         coast: aerocap::scenario::CoastKind::Zonal,
     };
     let (reference, rc) = predict_all(&dy, &fine, limits, 4, &js);
@@ -172,4 +172,53 @@ fn validation_predictor_matches_a_fine_fixed_step_fnpag() {
     // fixed step is first order; 0.5 s and 0.25 s references differ by up to 0.4 km there,
     // and the adaptive predictor (closer to the converged answer) by up to 0.8 km from 0.5 s.
     check_law("fnpag", 1.0);
+}
+
+#[test]
+fn validation_density_scaled_step_follows_its_rule() {
+    // The fixed step's tiers against their rule h(rho) = thin_step_s (thin_density / rho)^p
+    // within [step_s, thin_step_s], on the nominal COSPAR profile every 50 m from 0 to the
+    // interface: a tier never flies a longer step than the rule at the lane's density, and
+    // never more than one tier ratio (< 2^(1/2)) shorter, but for the bisection's 1 m at a
+    // tier floor (a density change of 1e-4, a 2e-5 change of the rule).
+    use aerocap::guidance::predictor::PredictorTable;
+    use aerocap::kernels::{DensityModel, F64v};
+    let s = scenario(&[]);
+    let cfg = config(&s);
+    let table = PredictorTable::parse(
+        "guidance.predguid",
+        s.guidance.law_table("predguid").expect("predguid table"),
+    )
+    .unwrap();
+    let tiers = cfg.guidance.as_ref().unwrap().predictor().tiers;
+    assert!(
+        table.density_step_exponent > 0.0 && tiers.len >= 2,
+        "{tiers:?}"
+    );
+    for k in 1..tiers.len {
+        let ratio = tiers.step_s[k] / tiers.step_s[k - 1];
+        assert!((1.189..1.415).contains(&ratio), "{ratio}");
+        assert!(tiers.floor_altitude_km[k] > tiers.floor_altitude_km[k - 1]);
+    }
+    let rule = |rho: f64| {
+        let h =
+            table.thin_step_s * (table.thin_density_kg_m3 / rho).powf(table.density_step_exponent);
+        h.clamp(table.step_s, table.thin_step_s)
+    };
+    let ratio_max = (1..tiers.len)
+        .map(|k| tiers.step_s[k] / tiers.step_s[k - 1])
+        .fold(tiers.step_s[0] / table.step_s, f64::max);
+    let top = cfg.atmosphere.interface_altitude_km();
+    let mut alt = 0.0;
+    while alt < top {
+        let rho = cfg.atmosphere.density_scalar_kg_m3(alt);
+        let h = tiers.step_s(F64v::splat(alt), table.step_s).to_array()[0];
+        let want = rule(rho);
+        assert!(h <= want * (1.0 + 1e-12), "{alt} km: {h} s > rule {want} s");
+        assert!(
+            h >= want / ratio_max * (1.0 - 1e-3),
+            "{alt} km: {h} s << rule {want} s"
+        );
+        alt += 0.05;
+    }
 }

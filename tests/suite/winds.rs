@@ -95,7 +95,7 @@ fn regression_predguid_captures_in_a_zonal_wind() {
     assert!(a != still.apoapsis_altitude_km.unwrap());
     assert!(rel(a, PINNED_WIND_APOAPSIS_KM) < 1e-9, "{a}");
 }
-const PINNED_WIND_APOAPSIS_KM: f64 = 498.0812107019851;
+const PINNED_WIND_APOAPSIS_KM: f64 = 498.0199970997637;
 
 #[test]
 fn validation_wind_scale_draws_are_normal_factors() {

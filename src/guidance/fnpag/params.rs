@@ -179,7 +179,7 @@ impl FnpagParams {
             lateral_mode: g.lateral_mode,
             lateral_margin: g.lateral_margin,
             lateral_inclination_tolerance_rad: g.lateral_inclination_tolerance_deg.to_radians(),
-            predictor: g.predictor.settings(),
+            predictor: g.predictor.settings(ctx.atmosphere),
             target_apoapsis_altitude_km: s.target.apoapsis_altitude_km,
             target_periapsis_altitude_km: s.target.periapsis_altitude_km,
             mu_km3_s2: s.planet.mu_km3_s2,

@@ -189,7 +189,7 @@ impl PredGuidParams {
             max_corrector_iterations: g.max_corrector_iterations,
             smart_guess_step_rad: g.smart_guess_step_deg.to_radians(),
             capture_march_cos_step: g.capture_march_cos_step,
-            predictor: g.predictor.settings(),
+            predictor: g.predictor.settings(ctx.atmosphere),
             lateral_margin: g.lateral_margin,
             actuator_limited: s.vehicle.max_bank_rate_deg_s > 0.0
                 || s.vehicle.max_bank_accel_deg_s2 > 0.0,
