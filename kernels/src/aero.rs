@@ -9,23 +9,27 @@
 use crate::vec3::V3;
 use crate::F64v;
 
-/// Aerodynamic acceleration in km/s^2. `v_rel` km/s, `r` km, `drag_accel_m_s2` = q/beta.
+/// Aerodynamic acceleration in km/s^2. `v_rel` km/s (its norm `speed_km_s`), `r` km,
+/// `drag_accel_m_s2` = q/beta.
 #[inline(always)]
 pub fn acceleration(
     r: V3,
     v_rel: V3,
-    inv_v: F64v,
+    speed_km_s: F64v,
     drag_accel_m_s2: F64v,
     lift_to_drag: F64v,
     cos_bank: F64v,
     sin_bank: F64v,
 ) -> V3 {
-    let vhat = v_rel.scale(inv_v);
     let s = v_rel.cross(r);
-    // |v x r| vanishes only for vertical flight, excluded by the entry checks; the floor keeps
+    // |v x r| vanishes only for vertical flight, excluded by the entry checks; the floors keep
     // such a lane finite for one evaluation so that it fails cleanly instead of poisoning output.
-    let inv_s = F64v::ONE / s.norm().max(F64v::splat(1e-300));
-    let n_side = s.scale(inv_s);
+    let speed = speed_km_s.max(F64v::splat(1e-300));
+    let s_norm = s.norm().max(F64v::splat(1e-300));
+    // One division for both unit vectors (the square roots and divisions bound the cost).
+    let inv_vs = F64v::ONE / (speed * s_norm);
+    let vhat = v_rel.scale(inv_vs * s_norm);
+    let n_side = s.scale(inv_vs * speed);
     let n_up = n_side.cross(vhat);
     let d_km = drag_accel_m_s2 * F64v::splat(1e-3);
     let l_km = d_km * lift_to_drag;

@@ -206,11 +206,10 @@ impl<A: DensityModel> Dynamics<'_, A> {
         let at = self.point(s, radius);
         let v_air = self.air_velocity(s, p, &at);
         let (speed, d) = self.air(p, &at, v_air);
-        let inv_v = F64v::ONE / speed.max(F64v::splat(1e-300));
         let a = aero::acceleration(
             s.r,
             v_air,
-            inv_v,
+            speed,
             d.drag_accel_m_s2,
             p.lift_to_drag,
             p.cos_bank,

@@ -24,6 +24,9 @@ pub enum HeatingModel {
     Fuhry,
     /// q = k sqrt(rho / Rn) V^3  [W/m^2], k of the planet's gas (kg^0.5/m).
     SuttonGraves { k_si: f64 },
+    /// No heating (the guidance predictors, which never read the heat load): q = 0, and none
+    /// of the square roots.
+    Off,
 }
 
 impl HeatingModel {
@@ -38,6 +41,7 @@ impl HeatingModel {
                     * BTU_FT2_S_TO_W_CM2
             }
             HeatingModel::SuttonGraves { k_si } => k_si / nose_radius_m.sqrt() * 1.0e9 / 1.0e4,
+            HeatingModel::Off => 0.0,
         }
     }
 
@@ -45,10 +49,11 @@ impl HeatingModel {
     #[inline(always)]
     pub fn heat_flux_w_cm2(self, coeff: F64v, rho: F64v, v_km_s: F64v) -> F64v {
         let v3 = v_km_s * v_km_s * v_km_s;
-        let base = coeff * rho.sqrt() * v3;
         match self {
-            HeatingModel::Fuhry => base * v_km_s.sqrt(),
-            HeatingModel::SuttonGraves { .. } => base,
+            // sqrt(rho) V^3.5 = sqrt(rho V) V^3: one square root.
+            HeatingModel::Fuhry => coeff * (rho * v_km_s).sqrt() * v3,
+            HeatingModel::SuttonGraves { .. } => coeff * rho.sqrt() * v3,
+            HeatingModel::Off => F64v::ZERO,
         }
     }
 }

@@ -278,7 +278,7 @@ fn validation_aerodynamic_forces_geometry() {
         aero::acceleration(
             r,
             v,
-            F64v::splat(0.2),
+            F64v::splat(5.0),
             F64v::splat(q_over_beta),
             F64v::splat(ld),
             c,

@@ -11,14 +11,12 @@ use glam::DVec3;
 
 #[inline]
 pub(crate) fn set(v: &mut F64v, lane: usize, x: f64) {
-    let mut a = v.to_array();
-    a[lane] = x;
-    *v = F64v::new(a);
+    v.as_mut_array()[lane] = x;
 }
 
 #[inline]
 pub(crate) fn get(v: F64v, lane: usize) -> f64 {
-    v.to_array()[lane]
+    v.as_array()[lane]
 }
 
 pub(crate) const ALL_BITS: f64 = f64::from_bits(u64::MAX);

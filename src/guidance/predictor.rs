@@ -344,9 +344,7 @@ struct Lanes {
 
 #[inline]
 fn put(v: &mut F64v, lane: usize, x: f64) {
-    let mut a = v.to_array();
-    a[lane] = x;
-    *v = F64v::new(a);
+    v.as_mut_array()[lane] = x;
 }
 
 fn mask_of(flags: [bool; LANES]) -> F64v {
@@ -449,6 +447,11 @@ pub fn serve<A: DensityModel, T: Copy>(
     counters: &mut PredictorCounters,
 ) {
     let k = lanes.clamp(1, LANES);
+    // A prediction never reads its heat load.
+    let dy = &Dynamics {
+        heating: aerocap_kernels::HeatingModel::Off,
+        ..*dy
+    };
     let mu = F64v::splat(dy.planet.mu_km3_s2);
     let radius = F64v::splat(dy.planet.radius_km);
     let r_iface = dy.planet.radius_km + dy.atmosphere.interface_altitude_km();

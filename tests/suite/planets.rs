@@ -63,10 +63,19 @@ fn reference_case(name: &str, text: &str, pinned: (f64, f64, f64)) {
     assert_eq!(out.outcome, Outcome::TargetMatch, "{name}");
     assert!(
         rel(out.apoapsis_altitude_km.unwrap(), pinned.0) < 1e-9,
-        "{name}"
+        "{name}: {:?}",
+        out.apoapsis_altitude_km
     );
-    assert!(rel(out.peak_heat_flux_w_cm2, pinned.1) < 1e-9, "{name}");
-    assert!(rel(out.peak_g_load, pinned.2) < 1e-9, "{name}");
+    assert!(
+        rel(out.peak_heat_flux_w_cm2, pinned.1) < 1e-9,
+        "{name}: {}",
+        out.peak_heat_flux_w_cm2
+    );
+    assert!(
+        rel(out.peak_g_load, pinned.2) < 1e-9,
+        "{name}: {}",
+        out.peak_g_load
+    );
 }
 
 #[test]
@@ -119,7 +128,7 @@ fn regression_uranus_reference_case_captures_with_fnpag() {
     reference_case(
         "Uranus",
         URANUS,
-        (504172.6328990238, 238.21436781961117, 1.0272602240840267),
+        (504174.711582714, 238.2143206451106, 1.0272593128433605),
     );
 }
 
@@ -128,7 +137,7 @@ fn regression_neptune_reference_case_captures_with_fnpag() {
     reference_case(
         "Neptune",
         NEPTUNE,
-        (432750.97724873095, 1163.0632989966462, 5.536934187913684),
+        (432762.82124445145, 1163.0632989966462, 5.536934187913684),
     );
 }
 
