@@ -63,6 +63,15 @@ impl CaseRng {
         (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
     }
 
+    /// Two independent standard normals from one pair of uniforms (both Box-Muller halves):
+    /// for long sequences, at half the logarithms and cosines of two [`Self::normal`] calls.
+    pub fn normal_pair(&mut self) -> (f64, f64) {
+        let (u1, u2) = (self.uniform(), self.uniform());
+        let radius = (-2.0 * u1.ln()).sqrt();
+        let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
+        (radius * c, radius * s)
+    }
+
     /// Standard normal truncated to [-k, k] (rejection; k >= 0.1 is validated).
     pub fn truncated_normal(&mut self, k: f64) -> f64 {
         loop {

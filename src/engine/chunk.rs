@@ -6,7 +6,7 @@
 use super::case::{BankProgram, CaseSpec};
 use super::config::RunConfig;
 use super::events;
-use super::gauss_markov::GmLane;
+use super::gauss_markov::{decay, GmLane};
 use super::lanes::{get, lanes_of, mask_of, set, Lanes};
 use super::navigation::NavLane;
 use super::pass::guidance_pass;
@@ -211,21 +211,29 @@ impl Group {
         let active = mask_of(active_flags);
         let lanes = &mut self.lanes;
         let h = F64v::splat(cfg.step_s).min(F64v::splat(cfg.max_time_s) - lanes.t);
-        // Gauss-Markov density: advance by this step's path length; with the profile factor at
-        // the step's start altitude, held over the step.
+        // Gauss-Markov density: advance by this step's planet-relative path length; with the
+        // profile factor at the step's start altitude, held over the step.
+        let phi = self
+            .slots
+            .iter()
+            .flatten()
+            .any(|s| s.gm.is_some())
+            .then(|| {
+                let inv_l = F64v::new(std::array::from_fn(|i| {
+                    self.slots[i]
+                        .as_ref()
+                        .and_then(|s| s.gm.as_ref())
+                        .map_or(0.0, GmLane::inverse_length_per_km)
+                }));
+                decay(dy.relative_velocity(&lanes.y).norm() * h, inv_l)
+            });
         for (lane, slot) in self.slots.iter_mut().enumerate() {
             let Some(s) = slot.as_mut() else { continue };
             let first = s.steps == 0;
-            let r = lanes.y.r.lane(lane);
-            if let Some(g) = s.gm.as_mut() {
-                if !first {
-                    let v = DVec3::from(lanes.y.v.lane(lane));
-                    let r = DVec3::from(r);
-                    let v_rel = v - DVec3::new(0.0, 0.0, cfg.planet.omega_rad_s).cross(r);
-                    g.advance(v_rel.length() * get(h, lane));
-                }
+            if let (Some(g), Some(phi), false) = (s.gm.as_mut(), phi, first) {
+                g.advance(get(phi, lane));
             }
-            if let Some(k) = s.density_scale(cfg, r) {
+            if let Some(k) = s.density_scale(cfg, lanes.y.r.lane(lane)) {
                 set(&mut lanes.p.density_scale, lane, k);
             }
         }
