@@ -154,14 +154,14 @@ impl Lanes {
     pub fn nav(&self, dy: &Dynamics<'_, impl DensityModel>, lane: usize, a_aero: &V3) -> Nav {
         let r = DVec3::from(self.y.r.lane(lane));
         let v = DVec3::from(self.y.v.lane(lane));
-        let h = r.length() - dy.planet.radius_km;
         Nav {
             t_s: get(self.t, lane),
             r,
             v,
             v_rel: v - DVec3::new(0.0, 0.0, dy.planet.omega_rad_s).cross(r),
             a_aero_km_s2: DVec3::from(a_aero.lane(lane)),
-            model_density_kg_m3: dy.atmosphere.density_scalar_kg_m3(h),
+            // Filled for a whole group at once (`pass::fill_model_density`).
+            model_density_kg_m3: f64::NAN,
             bank_rad: get(self.act.bank_rad, lane),
         }
     }

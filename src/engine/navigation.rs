@@ -66,9 +66,6 @@ impl NavLane {
             a_aero_km_s2: truth.a_aero_km_s2
                 + self.sensor_error(truth.a_aero_km_s2)
                 + self.noise_km_s2,
-            model_density_kg_m3: dy
-                .atmosphere
-                .density_scalar_kg_m3(r.length() - dy.planet.radius_km),
             ..*truth
         }
     }

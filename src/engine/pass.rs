@@ -9,7 +9,7 @@ use crate::guidance::law::{GuidanceLaw, Nav, Request};
 use crate::guidance::predictor::{
     serve, Job, PredictionRequest, PredictorCounters, PredictorSettings,
 };
-use aerocap_kernels::{DensityModel, Dynamics, LANES};
+use aerocap_kernels::{DensityModel, Dynamics, F64v, LANES};
 use std::collections::VecDeque;
 
 fn job(nav: &Nav, rate_rad_s: f64, request: PredictionRequest) -> Job {
@@ -20,6 +20,23 @@ fn job(nav: &Nav, rate_rad_s: f64, request: PredictionRequest) -> Job {
         bank_rad: nav.bank_rad,
         bank_rate_rad_s: rate_rad_s,
         request,
+    }
+}
+
+/// The nominal model's density at each navigated altitude, one vector call for the group
+/// (each lane's value has the bits of its own scalar call: the models work lane by lane).
+fn fill_model_density<A: DensityModel>(
+    dy: &Dynamics<'_, A>,
+    row: &mut [Option<(Nav, f64)>; LANES],
+) {
+    let h = F64v::new(std::array::from_fn(|i| {
+        row[i].map_or(0.0, |(nav, _)| nav.r.length() - dy.planet.radius_km)
+    }));
+    let rho = dy.atmosphere.density_at_altitude_kg_m3(h).to_array();
+    for (entry, rho) in row.iter_mut().zip(rho) {
+        if let Some((nav, _)) = entry {
+            nav.model_density_kg_m3 = rho;
+        }
     }
 }
 
@@ -51,12 +68,17 @@ pub(crate) fn guidance_pass<A: DensityModel>(
                 }
                 let truth = g.lanes.nav(dy, lane, &a_aero);
                 let rate = get(g.lanes.act.rate_rad_s, lane);
-                let s = g.slots[lane].as_mut().expect("lane at a pass has a slot");
+                let s = g.slots[lane].as_ref().expect("lane at a pass has a slot");
                 let nav = s.nav.as_ref().map_or(truth, |n| n.navigate(&truth, dy));
                 row[lane] = Some((nav, rate));
+            }
+            fill_model_density(dy, &mut row);
+            for (lane, entry) in row.iter().enumerate() {
+                let Some((nav, rate)) = entry else { continue };
+                let s = g.slots[lane].as_mut().expect("lane at a pass has a slot");
                 let guidance = s.guidance.as_mut().expect("lane at a pass has guidance");
-                if let Request::Predict(r) = guidance.begin(&nav) {
-                    queue.push_back(((gi, lane), job(&nav, rate, r)));
+                if let Request::Predict(r) = guidance.begin(nav) {
+                    queue.push_back(((gi, lane), job(nav, *rate, r)));
                 }
             }
         }
