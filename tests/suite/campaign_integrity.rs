@@ -162,9 +162,13 @@ fn cli_second_writer_exits_2_naming_the_lock_owner() {
         .unwrap();
     let lock = d.join(".aerocap.lock");
     let t0 = Instant::now();
-    while !lock.exists() && t0.elapsed() < Duration::from_secs(30) {
+    // The owner's record is written right after the exclusive create: wait for both (under a
+    // loaded test machine the first writer can take seconds to start).
+    let owned = |p: &std::path::Path| std::fs::read_to_string(p).is_ok_and(|s| s.contains("pid="));
+    while !owned(&lock) && t0.elapsed() < Duration::from_secs(120) {
         std::thread::sleep(Duration::from_millis(5));
     }
+    assert!(owned(&lock), "the first writer never took the lock");
     let second = aerocap(&[
         "montecarlo",
         "--out",
