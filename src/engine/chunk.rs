@@ -293,7 +293,13 @@ impl Group {
         let stops = if cfg.stop_at_exit { event } else { crash };
         let ended = active & (stops | time_up | failed);
 
-        let alt_now = lanes.y.r.norm() - radius;
+        // Located events moved their lanes' states; without one every committed lane is where
+        // its step ended (only committed lanes read this).
+        let alt_now = if event.any() {
+            lanes.y.r.norm() - radius
+        } else {
+            alt1
+        };
         let below = alt_now.simd_lt(F64v::splat(ctx.iface)).to_bitmask();
         let exit_bits = exit.to_bitmask();
         for lane in lanes_of(commit) {

@@ -456,7 +456,9 @@ pub fn serve<A: DensityModel, T: Copy>(
     let radius = F64v::splat(dy.planet.radius_km);
     let r_iface = dy.planet.radius_km + dy.atmosphere.interface_altitude_km();
     let e_floor = F64v::splat(-dy.planet.mu_km3_s2 / r_iface);
-    let iface = F64v::splat(r_iface);
+    let iface2 = F64v::splat(r_iface * r_iface);
+    let radius2 = F64v::splat(dy.planet.radius_km * dy.planet.radius_km);
+    let mu2 = F64v::splat(dy.planet.mu_km3_s2 * dy.planet.mu_km3_s2);
     let t_max = F64v::splat(settings.max_time_s);
     let zonal = settings.coast == CoastKind::Zonal;
     let mut v = Lanes::idle();
@@ -494,13 +496,15 @@ pub fn serve<A: DensityModel, T: Copy>(
         counters.group_steps += 1;
 
         let (y1, t1, accepted) = (adv.y, adv.t, active & adv.accepted);
-        let r = y1.r.norm();
+        // The end tests on squares (no square root or division per step): r >= r_i as
+        // r^2 >= r_i^2; E = v^2/2 - mu/r < E_floor (< 0) as mu^2 > (v^2/2 - E_floor)^2 r^2.
+        let r2 = y1.r.norm2();
         let v2 = y1.v.norm2();
         let rdot = y1.r.dot(y1.v);
-        let energy = F64v::HALF * v2 - mu / r;
-        let exited = accepted & r.simd_ge(iface) & rdot.simd_gt(F64v::ZERO);
-        let crashed = accepted & (r - radius).simd_le(F64v::ZERO);
-        let trapped = accepted & energy.simd_lt(e_floor);
+        let excess = F64v::HALF.mul_add(v2, -e_floor);
+        let exited = accepted & r2.simd_ge(iface2) & rdot.simd_gt(F64v::ZERO);
+        let crashed = accepted & r2.simd_le(radius2);
+        let trapped = accepted & (excess * excess * r2).simd_lt(mu2);
         let timed = accepted & t1.simd_ge(t_max);
         v.y = State::select(accepted, &y1, &v.y);
         v.t = accepted.select(t1, v.t);
