@@ -1,5 +1,5 @@
 //! Lane math for aerocap: every function works on `LANES` independent cases at once
-//! ([`F64v`]: `wide::f64x4`, or `wide::f64x8` in a build with the `aerocap_lanes8` cfg; see
+//! ([`F64v`]: `wide::f64x8` by default, or `wide::f64x4` in a build with `AEROCAP_LANES=4`; see
 //! build.rs). Nothing here does I/O or allocates on the hot path.
 //!
 //! Conventions (all modules):
