@@ -47,11 +47,12 @@ fn kernels(c: &mut Criterion) {
         wind_scale: F64v::ZERO,
     };
     let mut g = c.benchmark_group("kernels");
-    g.throughput(Throughput::Elements(4)); // lane-evaluations per call
-    g.bench_function("derivative_x4", |b| {
+    let lanes = aerocap::kernels::LANES;
+    g.throughput(Throughput::Elements(lanes as u64)); // lane-evaluations per call
+    g.bench_function(format!("derivative_x{lanes}"), |b| {
         b.iter(|| dy.derivative(black_box(&y), black_box(&p)))
     });
-    g.bench_function("rk4_step_x4", |b| {
+    g.bench_function(format!("rk4_step_x{lanes}"), |b| {
         b.iter(|| rk4::step(&dy, black_box(&y), black_box(&p), F64v::splat(0.5)))
     });
     g.finish();
@@ -78,7 +79,7 @@ fn batch_bench(c: &mut Criterion, name: &str, s: &Scenario, cfg: &RunConfig, n: 
     let mut g = c.benchmark_group(name);
     g.sample_size(10);
     g.throughput(Throughput::Elements(n as u64));
-    for lanes in [4usize, 1] {
+    for lanes in [aerocap::kernels::LANES, 1] {
         let cfg = RunConfig {
             lanes_per_group: lanes,
             ..cfg.clone()
