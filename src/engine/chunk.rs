@@ -6,7 +6,7 @@
 use super::case::{BankProgram, CaseSpec};
 use super::config::RunConfig;
 use super::events;
-use super::gauss_markov::{decay, GmLane};
+use super::gauss_markov::{decay, normal_pairs, GmLane};
 use super::lanes::{get, lanes_of, mask_of, set, Lanes};
 use super::navigation::NavLane;
 use super::pass::guidance_pass;
@@ -227,11 +227,13 @@ impl Group {
                 }));
                 decay(dy.relative_velocity(&lanes.y).norm() * h, inv_l)
             });
+        let pairs = phi.and_then(|_| gm_pairs(&mut self.slots));
         for (lane, slot) in self.slots.iter_mut().enumerate() {
             let Some(s) = slot.as_mut() else { continue };
             let first = s.steps == 0;
             if let (Some(g), Some(phi), false) = (s.gm.as_mut(), phi, first) {
-                g.advance(get(phi, lane));
+                let pair = pairs.map(|(a, b)| (get(a, lane), get(b, lane)));
+                g.advance_with(get(phi, lane), pair.filter(|_| g.wants_pair()));
             }
             if let Some(k) = s.density_scale(cfg, lanes.y.r.lane(lane)) {
                 set(&mut lanes.p.density_scale, lane, k);
@@ -409,6 +411,24 @@ impl Group {
             }
         }
     }
+}
+
+/// The Box-Muller pairs of the Gauss-Markov lanes that advance this step and want one,
+/// in one vector (None: no lane wants one).
+fn gm_pairs(slots: &mut [Option<Slot>; LANES]) -> Option<(F64v, F64v)> {
+    let mut any = false;
+    let mut u1 = [0.5; LANES];
+    let mut u2 = [0.5; LANES];
+    for (lane, slot) in slots.iter_mut().enumerate() {
+        let Some(s) = slot.as_mut().filter(|s| s.steps > 0) else {
+            continue;
+        };
+        if let Some(g) = s.gm.as_mut().filter(|g| g.wants_pair()) {
+            (u1[lane], u2[lane]) = g.pair_uniforms();
+            any = true;
+        }
+    }
+    any.then(|| normal_pairs(F64v::new(u1), F64v::new(u2)))
 }
 
 /// Navigation errors grow over the step with the sensed acceleration at its start (only

@@ -38,6 +38,27 @@ impl GmLane {
             a
         })
     }
+    /// Whether the next [`Self::advance_with`] needs a new pair of normals.
+    pub fn wants_pair(&self) -> bool {
+        self.spare.is_none()
+    }
+    /// The two uniforms of the lane's next Box-Muller pair (see [`normal_pairs`]).
+    pub fn pair_uniforms(&mut self) -> (f64, f64) {
+        (self.rng.uniform(), self.rng.uniform())
+    }
+    /// Advance over a path of decay `phi`, with the pair made from this lane's
+    /// [`Self::pair_uniforms`] when it [`Self::wants_pair`].
+    pub fn advance_with(&mut self, phi: f64, pair: Option<(f64, f64)>) {
+        let n = match self.spare.take() {
+            Some(x) => x,
+            None => {
+                let (a, b) = pair.expect("a Gauss-Markov lane that wants a pair gets one");
+                self.spare = Some(b);
+                a
+            }
+        };
+        self.delta = phi * self.delta + self.spec.sigma * (1.0 - phi * phi).sqrt() * n;
+    }
     /// 1 / correlation length, 1/km.
     pub fn inverse_length_per_km(&self) -> f64 {
         1.0 / self.spec.correlation_length_km
@@ -46,11 +67,14 @@ impl GmLane {
     pub fn scale(&self) -> f64 {
         (self.base_scale * (1.0 + self.delta)).max(0.0)
     }
-    /// Advance over a path of decay `phi` = exp(-ds / L) (see [`decay`]).
-    pub fn advance(&mut self, phi: f64) {
-        self.delta =
-            phi * self.delta + self.spec.sigma * (1.0 - phi * phi).sqrt() * self.next_normal();
-    }
+}
+
+/// Box-Muller pairs of every lane from its uniforms (u1, u2): sqrt(-2 ln u1) (cos, sin)(2 pi
+/// u2), lane by lane (a lane's pair depends on its own uniforms only).
+pub(crate) fn normal_pairs(u1: F64v, u2: F64v) -> (F64v, F64v) {
+    let radius = (F64v::splat(-2.0) * u1.ln()).sqrt();
+    let (s, c) = (F64v::splat(std::f64::consts::TAU) * u2).sin_cos();
+    (radius * c, radius * s)
 }
 
 /// exp(-ds / L) of every lane, ds = path length (km), `inv_l` = 1 / L (1/km).
@@ -81,7 +105,13 @@ mod tests {
         let n = 2_000_000;
         let x: Vec<f64> = (0..n)
             .map(|_| {
-                g.advance(phi);
+                // The engine's path: pairs from the vector Box-Muller.
+                let pair = g.wants_pair().then(|| {
+                    let (u1, u2) = g.pair_uniforms();
+                    let (a, b) = normal_pairs(F64v::splat(u1), F64v::splat(u2));
+                    (a.to_array()[0], b.to_array()[0])
+                });
+                g.advance_with(phi, pair);
                 g.delta
             })
             .collect();

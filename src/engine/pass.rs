@@ -49,15 +49,20 @@ pub(crate) fn guidance_pass<A: DensityModel>(
     counters: &mut GroupCounters,
 ) {
     let every = law.pass_every_steps();
+    let at_pass = |s: &Option<super::chunk::Slot>| {
+        s.as_ref()
+            .is_some_and(|s| s.guidance.is_some() && s.steps % every == 0)
+    };
+    // Most steps have no lane at a pass (passes come every `every` steps, lanes refilled in
+    // alignment): nothing to build.
+    if !groups.iter().any(|g| g.slots.iter().any(at_pass)) {
+        return;
+    }
     // Navigation and `begin` for every lane at a pass.
     let mut navs: Vec<[Option<(Nav, f64)>; LANES]> = Vec::with_capacity(groups.len());
     let mut queue: VecDeque<((usize, usize), Job)> = VecDeque::new();
     for (gi, g) in groups.iter_mut().enumerate() {
-        let at_pass: [bool; LANES] = std::array::from_fn(|i| {
-            g.slots[i]
-                .as_ref()
-                .is_some_and(|s| s.guidance.is_some() && s.steps % every == 0)
-        });
+        let at_pass: [bool; LANES] = std::array::from_fn(|i| at_pass(&g.slots[i]));
         let mut row: [Option<(Nav, f64)>; LANES] = [None; LANES];
         if at_pass.iter().any(|&a| a) {
             // Sensed aerodynamic acceleration of the truth (what an accelerometer measures).
