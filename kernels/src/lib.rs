@@ -15,6 +15,7 @@ pub mod aero;
 pub mod atmosphere;
 pub mod coast;
 pub mod eom;
+pub mod fastmath;
 pub mod gravity;
 pub mod heating;
 pub mod planet;

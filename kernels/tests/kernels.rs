@@ -567,3 +567,36 @@ fn validation_wind_vector_is_east_and_north() {
     assert!(WindTable::try_new(vec![0.0, 0.0], vec![1.0, 1.0], vec![0.0, 0.0]).is_err());
     assert!(WindTable::try_new(vec![0.0, 1.0], vec![f64::NAN, 1.0], vec![0.0, 0.0]).is_err());
 }
+
+#[test]
+fn validation_fast_exp_matches_libm() {
+    // The hot path's exp against the platform's correctly rounded-or-nearly f64::exp over the
+    // clamped range: within 2 ulp (relative 4.5e-16) everywhere, on a 1e-3 grid and on the
+    // atmosphere's working range [-60, 5] at 1e-5.
+    use aerocap_kernels::fastmath;
+    let check = |x: f64| {
+        let got = fastmath::exp(F64v::splat(x)).to_array()[0];
+        let want = x.exp();
+        let rel = ((got - want) / want).abs();
+        assert!(rel <= 4.5e-16, "exp({x}) = {got} vs {want}: {rel:e}");
+        rel
+    };
+    let mut worst = 0.0f64;
+    let mut x = -708.0;
+    while x <= 709.0 {
+        worst = worst.max(check(x));
+        x += 1e-3;
+    }
+    let mut x = -60.0;
+    while x <= 5.0 {
+        worst = worst.max(check(x));
+        x += 1e-5;
+    }
+    println!("fast exp: worst relative error {worst:e}");
+    // Lane independence: every lane gives its own scalar call's bits.
+    let xs: [f64; aerocap_kernels::LANES] = std::array::from_fn(|i| -3.7 * i as f64 + 0.25);
+    let v = fastmath::exp(F64v::new(xs)).to_array();
+    for (i, &xi) in xs.iter().enumerate() {
+        assert_eq!(v[i], fastmath::exp(F64v::splat(xi)).to_array()[0]);
+    }
+}

@@ -79,7 +79,7 @@ pub(crate) fn normal_pairs(u1: F64v, u2: F64v) -> (F64v, F64v) {
 
 /// exp(-ds / L) of every lane, ds = path length (km), `inv_l` = 1 / L (1/km).
 pub(crate) fn decay(path_km: F64v, inv_l: F64v) -> F64v {
-    (-(path_km * inv_l)).exp()
+    aerocap_kernels::fastmath::exp(-(path_km * inv_l))
 }
 
 #[cfg(test)]

@@ -104,7 +104,7 @@ impl DensityModel for Cospar {
             }
         }
         let hs = h.mul_add(h.mul_add(h.mul_add(c[3], c[2]), c[1]), c[0]);
-        let rho = rho0 * (-(h - h0) / hs).exp();
+        let rho = rho0 * crate::fastmath::exp(-(h - h0) / hs);
         let above = h.simd_gt(F64v::splat(self.interface_altitude_km));
         above.select(F64v::ZERO, rho)
     }
