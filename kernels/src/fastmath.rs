@@ -16,7 +16,7 @@ type I64v = wide::i64x4;
 type I64v = wide::i64x8;
 
 const LN2_HI: f64 = 0.693_145_751_953_125;
-const LN2_LO: f64 = 1.428_606_820_309_417_232_12e-6;
+const LN2_LO: f64 = 1.428_606_820_309_417_3e-6;
 /// 1/k! for k = 13 down to 2, then the 1 and 1 of 1 + r.
 const TAYLOR: [f64; 14] = [
     1.0 / 6_227_020_800.0,
