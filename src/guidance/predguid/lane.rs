@@ -187,13 +187,14 @@ impl PredGuidLane {
     /// The rest of a pass after lateral control: a phase check when due (energy management),
     /// a targeting cycle every `desired_bank_period_s` (targeting).
     fn continue_pass(&mut self, nav: &Nav, pass: u64) -> Request {
-        let p = Arc::clone(&self.p);
+        // Plain reads of the shared parameters: an Arc clone per pass and lane is an atomic
+        // on a cache line every thread shares.
         match self.phase {
             Phase::EnergyManagement if pass >= self.next_check_pass => {
                 self.pending = Pending::PhaseCheck;
-                self.predict(p.phase_check_bank_rad)
+                self.predict(self.p.phase_check_bank_rad)
             }
-            Phase::Targeting if pass.is_multiple_of(p.desired_every_passes) => {
+            Phase::Targeting if pass.is_multiple_of(self.p.desired_every_passes) => {
                 self.start_targeting(nav)
             }
             _ => Request::Done,
@@ -254,7 +255,6 @@ impl LaneGuidance for PredGuidLane {
     /// Start a command pass: estimation, then energy management (with a phase check every
     /// 6 s) or targeting (every 2 s).
     fn begin(&mut self, nav: &Nav) -> Request {
-        let p = Arc::clone(&self.p);
         let pass = self.pass;
         self.pass += 1;
         self.commanding = false;
@@ -263,8 +263,8 @@ impl LaneGuidance for PredGuidLane {
         if self.phase == Phase::Exit {
             return Request::Done;
         }
-        let sensed = self.est.update(nav, &p.estimator);
-        if sensed.g_load < p.guidance_min_g_load {
+        let sensed = self.est.update(nav, &self.p.estimator);
+        if sensed.g_load < self.p.guidance_min_g_load {
             return Request::Done; // no new command this pass (figure 3.2)
         }
         if self.phase == Phase::Entry {
@@ -273,7 +273,7 @@ impl LaneGuidance for PredGuidLane {
         self.commanding = true;
         if self.phase == Phase::EnergyManagement {
             self.desired_bank_rad = cruise_bank_rad(
-                &p,
+                &self.p,
                 nav.r,
                 nav.v,
                 nav.v_rel,
@@ -282,10 +282,10 @@ impl LaneGuidance for PredGuidLane {
             );
         }
         let reversed = self.lateral(nav);
-        if reversed && self.phase == Phase::EnergyManagement && p.actuator_limited {
+        if reversed && self.phase == Phase::EnergyManagement && self.p.actuator_limited {
             self.via = Via::LiftDown;
             self.pending = Pending::ReversalWay;
-            return self.predict(p.phase_check_bank_rad);
+            return self.predict(self.p.phase_check_bank_rad);
         }
         self.continue_pass(nav, pass)
     }
