@@ -89,27 +89,35 @@ fn regression_fnpag_predictive_lateral_ends_in_its_dead_band() {
 
 #[test]
 fn regression_corrector_period_cuts_predictions_and_keeps_the_match() {
-    // The corrector re-solving every 4 s (the default; unfinished searches, a new phase and a
-    // reversal re-solve at once) against every 1 s cycle, default 1 Hz guidance, on the three
-    // vehicles at 15 deg/s: both match the target, the 4 s run needs under 60 % of the
-    // predictions, and the two final apoapses agree within the target tolerance (50 km).
+    // The default corrector (a 6 s period, stretched by its rules: phase 1 after half the
+    // time left to the switch, phase 2 doubling to 32 s while a cycle's first prediction
+    // meets the tolerance; unfinished searches, a new phase and a reversal re-solve at once)
+    // against a solve at every 1 s cycle, on the three vehicles at 15 deg/s: both match the
+    // target, the default needs under 60 % of the predictions, and the two final apoapses
+    // agree within the target tolerance (50 km).
     for (name, file) in VEHICLES {
-        let every = fly(file, &["guidance.fnpag.corrector_period_s=1"]);
-        let four = fly(file, &[]);
+        let every = fly(
+            file,
+            &[
+                "guidance.fnpag.corrector_period_s=1",
+                "guidance.fnpag.max_corrector_period_s=1",
+            ],
+        );
+        let default = fly(file, &[]);
         println!(
-            "{name}: 1 s {} predictions, {:.2} km; 4 s {} predictions, {:.2} km",
+            "{name}: every cycle {} predictions, {:.2} km; default {} predictions, {:.2} km",
             every.guidance_predictions,
             every.apoapsis_altitude_km.unwrap(),
-            four.guidance_predictions,
-            four.apoapsis_altitude_km.unwrap()
+            default.guidance_predictions,
+            default.apoapsis_altitude_km.unwrap()
         );
         assert_eq!(every.outcome, Outcome::TargetMatch, "{name}");
-        assert_eq!(four.outcome, Outcome::TargetMatch, "{name}");
+        assert_eq!(default.outcome, Outcome::TargetMatch, "{name}");
         assert!(
-            (four.guidance_predictions as f64) < 0.6 * every.guidance_predictions as f64,
+            (default.guidance_predictions as f64) < 0.6 * every.guidance_predictions as f64,
             "{name}"
         );
-        let d = four.apoapsis_altitude_km.unwrap() - every.apoapsis_altitude_km.unwrap();
+        let d = default.apoapsis_altitude_km.unwrap() - every.apoapsis_altitude_km.unwrap();
         assert!(d.abs() < 50.0, "{name}: {d}");
     }
 }

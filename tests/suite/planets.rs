@@ -84,7 +84,7 @@ fn regression_venus_reference_case_captures_with_fnpag() {
     reference_case(
         "Venus",
         VENUS,
-        (2000.49353869688, 214.7608145650031, 5.307016121553146),
+        (2000.462133375515, 214.7608145650031, 5.307016121553146),
     );
 }
 
@@ -106,7 +106,7 @@ fn regression_earth_reference_case_captures_with_fnpag() {
     reference_case(
         "Earth",
         EARTH,
-        (499.6793571130502, 123.22830867398915, 2.0067405446003757),
+        (500.5673367859281, 123.22830867398915, 2.0067405446003757),
     );
 }
 
@@ -119,7 +119,7 @@ fn regression_titan_reference_case_captures_with_fnpag() {
     reference_case(
         "Titan",
         TITAN,
-        (1700.04565749608, 33.021131971768554, 2.09014606485922),
+        (1700.0420192682714, 33.021131971768554, 2.09014606485922),
     );
 }
 
@@ -128,7 +128,7 @@ fn regression_uranus_reference_case_captures_with_fnpag() {
     reference_case(
         "Uranus",
         URANUS,
-        (504174.711582714, 238.2143206451106, 1.0272593128433605),
+        (504173.2104050871, 238.21443858435143, 1.0272613636917447),
     );
 }
 
@@ -137,7 +137,7 @@ fn regression_neptune_reference_case_captures_with_fnpag() {
     reference_case(
         "Neptune",
         NEPTUNE,
-        (432762.82124445145, 1163.0632989966462, 5.536934187913684),
+        (432725.05944017513, 1163.0632989966462, 5.535581600917147),
     );
 }
 

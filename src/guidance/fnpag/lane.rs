@@ -11,9 +11,13 @@
 //!
 //! Every prediction flies the two-phase profile through the actuator model, so it carries the
 //! switch (and a reversal) at the vehicle's bank rate.
+//!
+//! The corrector re-solves on a stretched period (see `solve_period_s`): each search warm
+//! starts from the last cycle's answer, slope and bracket width, and stops at 2 km, at a
+//! quarter of the cycle's first miss, or at a bracket narrower than its x tolerance.
 
 use super::params::{FnpagParams, LateralMode};
-use super::solve::{parabola_step, RootSearch, Step, MISS_CLIP_KM};
+use super::solve::{parabola_step, RootSearch, SearchSpec, Step, MISS_CLIP_KM};
 use crate::guidance::common::lateral::corridor_reversal;
 use crate::guidance::common::Estimator;
 use crate::guidance::law::{
@@ -23,6 +27,16 @@ use crate::guidance::predictor::{BankProfile, PredictedEnd, Prediction, Predicti
 use crate::orbit::post_capture_dv;
 use glam::DVec3;
 use std::sync::Arc;
+
+/// The phase-1 search's first probe without a previous bracket, s (the value of the first
+/// implementation; later cycles probe by the last bracket).
+const FIRST_SWITCH_PROBE_S: f64 = 10.0;
+/// Phase 2 solves cos(sigma_d) to this (0.006 deg of bank near 100 deg; choice).
+const BANK_COS_TOLERANCE: f64 = 1e-4;
+/// Phase 2's first probe in cos(sigma_d) without a slope or a previous bracket: about 2 deg
+/// of bank near 100 deg (choice, measured: 0.1 = 6 deg cost 1 % more predictor steps in the
+/// 1,000-case default Monte Carlo, 0.01 the same as 0.03).
+const FIRST_BANK_COS_PROBE: f64 = 0.03;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Phase {
@@ -78,11 +92,15 @@ pub struct FnpagLane {
     /// Predicted exit time after entry, s (the upper end of the t_s search).
     pass_end_s: f64,
     switch_slope: Option<f64>,
+    /// The last switch search's final bracket width, s: the next one's probe.
+    switch_probe_s: Option<f64>,
     /// The phase-2 bank of this vehicle (phase 1's second bank), rad.
     sigma_d_rad: f64,
     /// Phase 2: cos(sigma_d) and its warm slope.
     cos_d: f64,
     bank_slope: Option<f64>,
+    /// The last bank search's final bracket width: the next one's probe.
+    bank_probe: Option<f64>,
     predicted_apoapsis_km: f64,
     reversals: u32,
     phase_change_time_s: Option<f64>,
@@ -99,14 +117,24 @@ pub struct FnpagLane {
     /// outside the miss tolerance (then the next cycle re-solves, as at 1 Hz).
     last_solve_s: Option<f64>,
     unconverged: bool,
+    /// The corrector's period now, s: doubles after each solve its first prediction
+    /// already met (up to `max_corrector_period_s`), back to `corrector_period_s` after
+    /// any other.
+    period_s: f64,
 }
 
-/// Signed miss of a prediction, km (no exit = far below).
+/// Signed miss of a prediction, km (hyperbolic = far above, no exit = far below: clipped).
 fn miss(p: &FnpagParams, pred: &Prediction) -> f64 {
     match pred.end {
         PredictedEnd::Exited => pred.apoapsis_altitude_km - p.target_apoapsis_altitude_km,
         _ => -MISS_CLIP_KM,
     }
+}
+
+/// The miss a prediction that does not exit is known to be below: the one of an apoapsis
+/// at the interface (any exit has its apoapsis above it), km.
+fn no_exit_bound_km(p: &FnpagParams) -> f64 {
+    p.interface_altitude_km - p.target_apoapsis_altitude_km
 }
 
 /// Post-exit delta-V of periapsis raise + apoapsis correction, m/s (large when the
@@ -141,9 +169,11 @@ impl FnpagLane {
             switch_time_s: None,
             pass_end_s: f64::INFINITY,
             switch_slope: None,
+            switch_probe_s: None,
             sigma_d_rad: p.sigma_d_for_rad(start.nominal_lift_to_drag),
             cos_d: p.sigma_d_for_rad(start.nominal_lift_to_drag).cos(),
             bank_slope: None,
+            bank_probe: None,
             predicted_apoapsis_km: f64::NAN,
             reversals: 0,
             phase_change_time_s: None,
@@ -152,10 +182,34 @@ impl FnpagLane {
             reverse_next: false,
             last_solve_s: None,
             unconverged: false,
+            period_s: p.corrector_period_s,
             mirror_normal: DVec3::NAN,
             via: Via::Shorter,
             pending: Pending::None,
             p,
+        }
+    }
+
+    /// A search of this law on [x_min, x_max].
+    fn spec(
+        &self,
+        x_min: f64,
+        x_max: f64,
+        tol_x: f64,
+        warm: Option<f64>,
+        probe: f64,
+    ) -> SearchSpec {
+        let p = &self.p;
+        SearchSpec {
+            x_min,
+            x_max,
+            tol_f: p.miss_tolerance_km,
+            rel_tol_f: p.relative_miss_tolerance,
+            tol_x,
+            max_iter: p.max_predictions_per_cycle,
+            warm_slope: warm,
+            probe,
+            clip_bound: no_exit_bound_km(p),
         }
     }
 
@@ -196,16 +250,19 @@ impl FnpagLane {
             return self.request(BankProfile::constant(self.bank_sign * p.sigma0_rad));
         }
         let x_max = self.pass_end_s.max(nav.t_s + p.guidance_period_s);
-        let (rs, step) = RootSearch::new(
-            t_s,
+        // The probe: the last search's bracket (the root moves little in a cycle).
+        let probe = self
+            .switch_probe_s
+            .unwrap_or(FIRST_SWITCH_PROBE_S)
+            .max(p.switch_time_tolerance_s);
+        let spec = self.spec(
             nav.t_s,
             x_max,
-            p.miss_tolerance_km,
             p.switch_time_tolerance_s,
-            p.max_predictions_per_cycle,
             self.switch_slope,
-            10.0,
+            probe,
         );
+        let (rs, step) = RootSearch::new(t_s, spec);
         self.pending = Pending::Switch(rs);
         self.step_switch(nav, step)
     }
@@ -216,7 +273,8 @@ impl FnpagLane {
             Step::Done(t) => {
                 if let Pending::Switch(rs) = &self.pending {
                     self.switch_slope = rs.slope().or(self.switch_slope);
-                    self.unconverged = rs.unfinished(self.p.miss_tolerance_km);
+                    self.switch_probe_s = rs.bracket_width().or(self.switch_probe_s);
+                    self.unconverged = rs.unfinished();
                 }
                 self.switch_time_s = Some(t);
                 self.pending = Pending::None;
@@ -245,16 +303,16 @@ impl FnpagLane {
 
     fn start_phase_two(&mut self) -> Request {
         let p = &self.p;
-        let (rs, step) = RootSearch::new(
-            self.cos_d,
+        let spec = self.spec(
             p.bank_max_rad.cos(),
             p.bank_min_rad.cos(),
-            p.miss_tolerance_km,
-            1e-4,
-            p.max_predictions_per_cycle,
+            BANK_COS_TOLERANCE,
             self.bank_slope,
-            0.1,
+            self.bank_probe
+                .unwrap_or(FIRST_BANK_COS_PROBE)
+                .max(BANK_COS_TOLERANCE),
         );
+        let (rs, step) = RootSearch::new(self.cos_d, spec);
         self.pending = Pending::Bank(rs);
         self.step_bank(step)
     }
@@ -265,7 +323,13 @@ impl FnpagLane {
             Step::Done(c) => {
                 if let Pending::Bank(rs) = &self.pending {
                     self.bank_slope = rs.slope().or(self.bank_slope);
-                    self.unconverged = rs.unfinished(self.p.miss_tolerance_km);
+                    self.bank_probe = rs.bracket_width().or(self.bank_probe);
+                    self.unconverged = rs.unfinished();
+                    self.period_s = if rs.met_at_first() {
+                        (2.0 * self.period_s).min(self.p.max_corrector_period_s)
+                    } else {
+                        self.p.corrector_period_s
+                    };
                 }
                 self.cos_d = c;
                 self.pending = Pending::None;
@@ -352,6 +416,23 @@ impl FnpagLane {
         }
     }
 
+    /// The corrector period now: phase 1 re-solves after a fraction of the time left to
+    /// the switch, phase 2 after the doubling period (both within [corrector_period_s,
+    /// max_corrector_period_s]).
+    fn solve_period_s(&self, nav: &Nav) -> f64 {
+        let p = &self.p;
+        let period = match (self.phase, self.switch_time_s) {
+            (Phase::One, Some(t)) if t.is_finite() => (p.switch_solve_fraction * (t - nav.t_s))
+                .clamp(p.corrector_period_s, p.max_corrector_period_s),
+            _ => self.period_s,
+        };
+        match p.lateral_mode {
+            // The reversal decision needs the final plane this often.
+            LateralMode::Predictive => period.min(p.predictive_lateral_period_s),
+            LateralMode::Corridor => period,
+        }
+    }
+
     fn start_cycle(&mut self, nav: &Nav) -> Request {
         self.first_of_cycle = true;
         match self.phase {
@@ -408,7 +489,7 @@ impl LaneGuidance for FnpagLane {
         // re-solves at once).
         let due = self
             .last_solve_s
-            .is_none_or(|t| nav.t_s - t >= self.p.corrector_period_s - half);
+            .is_none_or(|t| nav.t_s - t >= self.solve_period_s(nav) - half);
         if !(due || switched || reverse || self.unconverged) {
             return Request::Done;
         }
@@ -446,16 +527,15 @@ impl LaneGuidance for FnpagLane {
                     (a * self.pass_end_s).max(nav.t_s),
                     (b * self.pass_end_s).max(nav.t_s),
                 );
-                let (rs, step) = RootSearch::new(
-                    lo,
+                let mut spec = self.spec(
                     nav.t_s,
                     self.pass_end_s,
-                    p.miss_tolerance_km,
                     p.switch_time_tolerance_s,
-                    p.max_predictions_per_cycle + 1,
                     None,
                     (hi - lo).max(p.guidance_period_s),
                 );
+                spec.max_iter += 1;
+                let (rs, step) = RootSearch::new(lo, spec);
                 self.pending = Pending::Switch(rs);
                 self.step_switch(nav, step)
             }

@@ -21,6 +21,8 @@ pub enum LateralMode {
 struct Table {
     guidance_period_s: f64,
     corrector_period_s: f64,
+    max_corrector_period_s: f64,
+    switch_solve_fraction: f64,
     estimation_min_g_load: f64,
     guidance_min_g_load: f64,
     density_filter_gain: f64,
@@ -32,6 +34,7 @@ struct Table {
     switch_bracket_fraction: [f64; 2],
     switch_time_tolerance_s: f64,
     miss_tolerance_km: f64,
+    relative_miss_tolerance: f64,
     max_predictions_per_cycle: u32,
     mode2_probe_km: f64,
     mode2_max_step_probes: f64,
@@ -40,6 +43,7 @@ struct Table {
     lateral_mode: LateralMode,
     lateral_margin: f64,
     lateral_inclination_tolerance_deg: f64,
+    predictive_lateral_period_s: f64,
     predictor: PredictorTable,
 }
 
@@ -47,6 +51,13 @@ struct Table {
 pub const RULES: &[Rule] = &[
     Rule::positive("guidance_period_s", "s"),
     Rule::positive("corrector_period_s", "s"),
+    Rule::positive("max_corrector_period_s", "s"),
+    Rule::closed(
+        "switch_solve_fraction",
+        0.0,
+        1.0,
+        "of the time left to the switch",
+    ),
     Rule::closed("estimation_min_g_load", 0.0, 100.0, "g"),
     Rule::closed("guidance_min_g_load", 0.0, 100.0, "g"),
     Rule::closed("density_filter_gain", 0.0, 1.0, ""),
@@ -63,6 +74,12 @@ pub const RULES: &[Rule] = &[
     Rule::closed("switch_bracket_fraction", 0.0, 1.0, "of the predicted pass"),
     Rule::positive("switch_time_tolerance_s", "s"),
     Rule::positive("miss_tolerance_km", "km"),
+    Rule::closed(
+        "relative_miss_tolerance",
+        0.0,
+        1.0,
+        "of the cycle's first miss",
+    ),
     Rule::closed("max_predictions_per_cycle", 1.0, 50.0, ""),
     Rule::closed("mode2_probe_km", 0.1, 1000.0, "km"),
     Rule::closed("mode2_max_step_probes", 0.0, 10.0, "probe widths"),
@@ -70,6 +87,7 @@ pub const RULES: &[Rule] = &[
     Rule::closed("bank_max_deg", 0.0, 180.0, "deg"),
     Rule::closed("lateral_margin", 0.0, 1.0, ""),
     Rule::positive("lateral_inclination_tolerance_deg", "deg"),
+    Rule::positive("predictive_lateral_period_s", "s"),
 ];
 
 #[derive(Debug, Clone, PartialEq)]
@@ -78,6 +96,11 @@ pub struct FnpagParams {
     /// The predictor-corrector re-solves at most this often; the cycles between hold the
     /// last solution (estimation, lateral logic and the phase switch still run each cycle).
     pub corrector_period_s: f64,
+    /// The period may double up to this while each solve's first prediction meets the
+    /// tolerance.
+    pub max_corrector_period_s: f64,
+    /// Phase 1 re-solves after this fraction of the time left to the switch.
+    pub switch_solve_fraction: f64,
     /// Integration steps per guidance cycle.
     pub every_steps: u64,
     pub estimator: EstimatorGains,
@@ -89,6 +112,7 @@ pub struct FnpagParams {
     pub switch_bracket_fraction: [f64; 2],
     pub switch_time_tolerance_s: f64,
     pub miss_tolerance_km: f64,
+    pub relative_miss_tolerance: f64,
     pub max_predictions_per_cycle: u32,
     pub mode2_probe_km: f64,
     pub mode2_max_step_probes: f64,
@@ -97,11 +121,14 @@ pub struct FnpagParams {
     pub lateral_mode: LateralMode,
     pub lateral_margin: f64,
     pub lateral_inclination_tolerance_rad: f64,
+    /// Predictive lateral mode: the corrector re-solves at least this often.
+    pub predictive_lateral_period_s: f64,
     pub predictor: PredictorSettings,
     pub target_apoapsis_altitude_km: f64,
     pub target_periapsis_altitude_km: f64,
     pub mu_km3_s2: f64,
     pub radius_km: f64,
+    pub interface_altitude_km: f64,
 }
 
 const PREFIX: &str = "guidance.fnpag";
@@ -157,6 +184,8 @@ impl FnpagParams {
         Ok(FnpagParams {
             guidance_period_s: g.guidance_period_s,
             corrector_period_s: g.corrector_period_s,
+            max_corrector_period_s: g.max_corrector_period_s.max(g.corrector_period_s),
+            switch_solve_fraction: g.switch_solve_fraction,
             every_steps: ((g.guidance_period_s / s.sim.step_s).round() as u64).max(1),
             estimator: EstimatorGains {
                 min_g_load: g.estimation_min_g_load,
@@ -171,6 +200,7 @@ impl FnpagParams {
             switch_bracket_fraction: g.switch_bracket_fraction,
             switch_time_tolerance_s: g.switch_time_tolerance_s,
             miss_tolerance_km: g.miss_tolerance_km,
+            relative_miss_tolerance: g.relative_miss_tolerance,
             max_predictions_per_cycle: g.max_predictions_per_cycle,
             mode2_probe_km: g.mode2_probe_km,
             mode2_max_step_probes: g.mode2_max_step_probes,
@@ -179,11 +209,13 @@ impl FnpagParams {
             lateral_mode: g.lateral_mode,
             lateral_margin: g.lateral_margin,
             lateral_inclination_tolerance_rad: g.lateral_inclination_tolerance_deg.to_radians(),
+            predictive_lateral_period_s: g.predictive_lateral_period_s,
             predictor: g.predictor.settings(ctx.atmosphere),
             target_apoapsis_altitude_km: s.target.apoapsis_altitude_km,
             target_periapsis_altitude_km: s.target.periapsis_altitude_km,
             mu_km3_s2: s.planet.mu_km3_s2,
             radius_km: s.planet.radius_km,
+            interface_altitude_km: s.atmosphere.interface_altitude_km,
         })
     }
 }

@@ -1,8 +1,10 @@
 //! One-dimensional searches driven by predictions: each step either asks for a prediction
 //! at some x or finishes with the answer. A miss beyond `MISS_CLIP_KM` (hyperbolic +inf, no
 //! exit -inf) is "clipped": it orders the bracket by its sign but carries no slope, so
-//! interpolation never leans on it (bisection instead) and an unbracketed search marches
-//! away from it with a doubling step.
+//! interpolation never leans on it (bisection instead). Away from a no-exit point an
+//! unbracketed search steps by the miss that point is known to be below
+//! (`SearchSpec::clip_bound`: an apoapsis at the interface) over a known slope, else (and
+//! from a hyperbolic point) by a probe; the step doubles while the points stay clipped.
 
 /// Misses are clipped to +-this, km.
 pub const MISS_CLIP_KM: f64 = 1.0e5;
@@ -20,22 +22,40 @@ struct Point {
     clipped: bool,
 }
 
+/// How one search runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchSpec {
+    pub x_min: f64,
+    pub x_max: f64,
+    /// Converged when |f| is below this...
+    pub tol_f: f64,
+    /// ...or below this fraction of the first unclipped |f| (the cycle's new information:
+    /// solving far below what the next cycle will change gains nothing).
+    pub rel_tol_f: f64,
+    /// Converged when the bracket is this narrow.
+    pub tol_x: f64,
+    pub max_iter: u32,
+    /// Slope df/dx to use before two unclipped points are known.
+    pub warm_slope: Option<f64>,
+    /// Step away from a clipped point when no slope is known (doubles each time).
+    pub probe: f64,
+    /// A no-exit point's true miss is below this (< 0): over a slope, the step away from it.
+    pub clip_bound: f64,
+}
+
 /// Root of an increasing f(x) on [x_min, x_max] from a first guess, with a warm slope from
 /// the previous guidance cycle: Newton with the warm slope, secant, then Illinois regula
 /// falsi once a sign change is bracketed (bisection where an end is clipped); the ends
 /// saturate when f keeps one sign there.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RootSearch {
-    x_min: f64,
-    x_max: f64,
+    spec: SearchSpec,
+    /// The tolerance in f of this search (`tol_f`, relaxed by the first point).
     tol_f: f64,
-    tol_x: f64,
-    max_iter: u32,
     iter: u32,
-    /// Slope df/dx to use before two unclipped points are known.
     warm_slope: Option<f64>,
-    /// Step away from a clipped point (doubles each time).
-    probe: f64,
+    /// The step away from a clipped point (doubles each time).
+    probe: Option<f64>,
     current: f64,
     lo: Option<Point>,
     hi: Option<Point>,
@@ -47,6 +67,8 @@ pub struct RootSearch {
     best: Option<Point>,
     /// Ended at a bound still on its wrong side (no root in the bracket).
     saturated: bool,
+    /// Ended with the bracket narrower than `tol_x` (as converged as x can be).
+    narrow: bool,
 }
 
 fn slope(a: Point, b: Point) -> Option<f64> {
@@ -55,27 +77,14 @@ fn slope(a: Point, b: Point) -> Option<f64> {
 }
 
 impl RootSearch {
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        x0: f64,
-        x_min: f64,
-        x_max: f64,
-        tol_f: f64,
-        tol_x: f64,
-        max_iter: u32,
-        warm_slope: Option<f64>,
-        probe: f64,
-    ) -> (RootSearch, Step) {
-        let x0 = x0.clamp(x_min, x_max);
+    pub fn new(x0: f64, spec: SearchSpec) -> (RootSearch, Step) {
+        let x0 = x0.clamp(spec.x_min, spec.x_max);
         let s = RootSearch {
-            x_min,
-            x_max,
-            tol_f,
-            tol_x,
-            max_iter,
+            spec,
+            tol_f: spec.tol_f,
             iter: 0,
-            warm_slope: warm_slope.filter(|d| d.is_finite() && *d > 0.0),
-            probe,
+            warm_slope: spec.warm_slope.filter(|d| d.is_finite() && *d > 0.0),
+            probe: None,
             current: x0,
             lo: None,
             hi: None,
@@ -83,6 +92,7 @@ impl RootSearch {
             side: 0,
             best: None,
             saturated: false,
+            narrow: false,
         };
         (s, Step::Predict(x0))
     }
@@ -90,6 +100,21 @@ impl RootSearch {
     /// The slope of the last two unclipped points (the next cycle's warm start).
     pub fn slope(&self) -> Option<f64> {
         slope(self.good[0]?, self.good[1]?)
+    }
+
+    /// The first prediction already met the tolerance.
+    pub fn met_at_first(&self) -> bool {
+        self.iter == 1 && self.best.is_some_and(|b| b.f.abs() <= self.tol_f)
+    }
+
+    /// The width of the final bracket (the next cycle's probe), when both ends were found.
+    pub fn bracket_width(&self) -> Option<f64> {
+        Some((self.hi?.x - self.lo?.x).abs())
+    }
+
+    /// The slope to step with: this search's secant, else the warm one.
+    fn known_slope(&self) -> Option<f64> {
+        self.slope().or(self.warm_slope)
     }
 
     /// The answer when the search stops early: the point closest to the target, unless every
@@ -109,7 +134,7 @@ impl RootSearch {
     }
 
     fn clamp(&self, x: f64) -> f64 {
-        x.clamp(self.x_min, self.x_max)
+        x.clamp(self.spec.x_min, self.spec.x_max)
     }
 
     fn next_x(&mut self, p: Point) -> f64 {
@@ -122,30 +147,29 @@ impl RootSearch {
             let inside = c.is_finite() && c > l.x.min(h.x) && c < l.x.max(h.x);
             return if inside { c } else { mid };
         }
-        if !p.clipped {
-            let d = match self.good {
-                [Some(a), Some(b)] => slope(a, b),
-                _ => None,
-            }
-            .or(self.warm_slope);
-            if let Some(d) = d {
+        if let Some(d) = self.known_slope() {
+            if !p.clipped {
                 return self.clamp(p.x - p.f / d);
             }
-        } else {
-            self.probe *= 2.0;
         }
-        self.clamp(if p.f > 0.0 {
-            p.x - self.probe
-        } else {
-            p.x + self.probe
-        })
+        // Away from a clipped point: the least distance its bound implies over the slope,
+        // else the probe; doubling while the points stay clipped.
+        let step = match (self.probe, self.known_slope()) {
+            (Some(s), _) => 2.0 * s,
+            (None, Some(d)) if p.clipped && p.f < 0.0 => {
+                (self.spec.clip_bound.abs() / d).max(self.spec.tol_x)
+            }
+            (None, _) => self.spec.probe,
+        };
+        self.probe = Some(step);
+        self.clamp(if p.f > 0.0 { p.x - step } else { p.x + step })
     }
 
     /// The search stopped before reaching the tolerance with a root still possible in the
     /// bracket (out of iterations or steps): worth continuing next cycle. A saturated search
     /// (no root in the bracket) or a converged one is not.
-    pub fn unfinished(&self, tol_f: f64) -> bool {
-        !self.saturated && self.best.is_none_or(|b| b.f.abs() > tol_f)
+    pub fn unfinished(&self) -> bool {
+        !self.saturated && !self.narrow && self.best.is_none_or(|b| b.f.abs() > self.tol_f)
     }
 
     /// Feed f at the current x.
@@ -159,6 +183,9 @@ impl RootSearch {
         };
         let p = Point { x, f, clipped };
         self.iter += 1;
+        if !clipped && self.best.is_none_or(|b| b.clipped) {
+            self.tol_f = self.tol_f.max(self.spec.rel_tol_f * f.abs());
+        }
         if self.best.is_none_or(|b| f.abs() < b.f.abs()) {
             self.best = Some(p);
         }
@@ -166,7 +193,7 @@ impl RootSearch {
             return Step::Done(x);
         }
         // Saturated: at an end and still on its wrong side.
-        if (f > 0.0 && x <= self.x_min) || (f < 0.0 && x >= self.x_max) {
+        if (f > 0.0 && x <= self.spec.x_min) || (f < 0.0 && x >= self.spec.x_max) {
             self.saturated = true;
             return Step::Done(x);
         }
@@ -188,11 +215,20 @@ impl RootSearch {
         }
         let best = self.answer();
         if let (Some(l), Some(h)) = (self.lo, self.hi) {
-            if (h.x - l.x).abs() < self.tol_x {
-                return Step::Done(best);
+            if (h.x - l.x).abs() < self.spec.tol_x {
+                // The end on the exit side of a cliff; else the closer end.
+                self.narrow = true;
+                let end = match (l.clipped, h.clipped) {
+                    (true, false) => h.x,
+                    (false, true) => l.x,
+                    (true, true) => 0.5 * (l.x + h.x),
+                    _ if l.f.abs() < h.f.abs() => l.x,
+                    _ => h.x,
+                };
+                return Step::Done(end);
             }
         }
-        if self.iter >= self.max_iter {
+        if self.iter >= self.spec.max_iter {
             return Step::Done(best);
         }
         let n = self.next_x(p);
@@ -225,21 +261,81 @@ pub fn parabola_step(x0: f64, d: f64, j_minus: f64, j0: f64, j_plus: f64, max_st
 mod tests {
     use super::*;
 
+    fn spec(max_iter: u32) -> SearchSpec {
+        SearchSpec {
+            x_min: 0.0,
+            x_max: 20.0,
+            tol_f: 0.5,
+            rel_tol_f: 0.0,
+            tol_x: 1e-6,
+            max_iter,
+            warm_slope: Some(1.0),
+            probe: 1.0,
+            clip_bound: -2.0,
+        }
+    }
+
     /// A search out of iterations is unfinished; a converged or saturated one is not.
     #[test]
     fn unfinished_only_when_a_root_may_remain() {
         // f(x) = x - 10 on [0, 20] from x0 = 0 with one iteration allowed: out of iterations.
-        let (mut rs, _) = RootSearch::new(0.0, 0.0, 20.0, 0.5, 1e-6, 1, Some(1.0), 1.0);
+        let (mut rs, _) = RootSearch::new(0.0, spec(1));
         assert!(matches!(rs.feed(-10.0), Step::Done(_)));
-        assert!(rs.unfinished(0.5));
+        assert!(rs.unfinished());
         // Converged at once.
-        let (mut rs, _) = RootSearch::new(10.2, 0.0, 20.0, 0.5, 1e-6, 4, Some(1.0), 1.0);
+        let (mut rs, _) = RootSearch::new(10.2, spec(4));
         assert!(matches!(rs.feed(0.2), Step::Done(_)));
-        assert!(!rs.unfinished(0.5));
+        assert!(!rs.unfinished());
+        assert!(rs.met_at_first());
         // Saturated: at the upper end and still below the root.
-        let (mut rs, _) = RootSearch::new(20.0, 0.0, 20.0, 0.5, 1e-6, 4, Some(1.0), 1.0);
+        let (mut rs, _) = RootSearch::new(20.0, spec(4));
         assert!(matches!(rs.feed(-3.0), Step::Done(_)));
-        assert!(!rs.unfinished(0.5));
+        assert!(!rs.unfinished());
+    }
+
+    /// A cliff: no exit (clipped) below x = 10, a 500 km overshoot above (the switch
+    /// time's ill-conditioning, thousands of km per second, at its extreme): a bracket
+    /// narrower than tol_x ends the search as converged in x, though |f| stays above tol_f.
+    #[test]
+    fn a_bracket_below_tol_x_is_converged() {
+        let f = |x: f64| if x < 10.0 { -MISS_CLIP_KM } else { 500.0 };
+        let mut sp = spec(40);
+        sp.tol_x = 0.01;
+        sp.warm_slope = None;
+        let (mut rs, mut step) = RootSearch::new(12.0, sp);
+        let mut n = 0;
+        while let Step::Predict(x) = step {
+            step = rs.feed(f(x));
+            n += 1;
+        }
+        let Step::Done(x) = step else { unreachable!() };
+        assert!((x - 10.0).abs() < 0.01, "{x} after {n}");
+        assert!(!rs.unfinished());
+        assert!(rs.bracket_width().unwrap() < 0.01);
+    }
+
+    /// The tolerance relaxes to rel_tol_f of the first unclipped |f|: f(x) = 2 (x - 10) from
+    /// x0 = 0 (f0 = -20, tolerance 0.25 x 20 = 5) stops at the first point within 5.
+    #[test]
+    fn relative_tolerance_follows_the_first_miss() {
+        let mut sp = spec(10);
+        sp.rel_tol_f = 0.25;
+        sp.warm_slope = Some(2.5); // an overestimate: the Newton step stops short, at 8
+        let (mut rs, step) = RootSearch::new(0.0, sp);
+        assert_eq!(step, Step::Predict(0.0));
+        assert_eq!(rs.feed(-20.0), Step::Predict(8.0));
+        assert_eq!(rs.feed(2.0 * (8.0 - 10.0)), Step::Done(8.0));
+        assert!(!rs.unfinished());
+    }
+
+    /// From a clipped point with a known slope the search steps by the clip bound over the
+    /// slope (the least distance the clipping implies), doubling while still clipped.
+    #[test]
+    fn steps_from_a_clipped_point_by_its_bound() {
+        let (mut rs, _) = RootSearch::new(5.0, spec(10));
+        // The clipped point's true miss is below -2 (the bound); slope 1: the next x is 7.
+        assert_eq!(rs.feed(-MISS_CLIP_KM), Step::Predict(7.0));
+        assert_eq!(rs.feed(-MISS_CLIP_KM), Step::Predict(11.0));
     }
 
     /// J = 3 (x - 7.3)^2 + 5: one parabola step from any centre lands on the vertex.
