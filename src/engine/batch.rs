@@ -12,7 +12,7 @@ use std::time::Instant;
 /// the same bits (lanes are independent); this one keeps every lane busy through most of
 /// the chunk. Smaller batches get smaller chunks, at least 4 per thread, so that every core
 /// has work.
-pub const CASES_PER_CHUNK: usize = 256;
+pub const CASES_PER_CHUNK: usize = 512;
 const MIN_CASES_PER_CHUNK: usize = 16;
 
 fn chunk_size(cases: usize, threads: usize) -> usize {

@@ -21,9 +21,11 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Lane groups flown together in one chunk (`LANES` cases each): enough lanes at a pass to
 /// fill the predictor's vectors. Any value gives the same bits (lanes never mix). Measured
-/// (Xeon, default Monte Carlo): 8 groups fill the predictor's vectors 70 % of the time, 32
-/// groups 91 %, for 10-20 % more cases/s.
-pub const GROUPS_PER_CHUNK: usize = 32;
+/// (Xeon, default Monte Carlo, 4 lanes): 8 groups fill the predictor's vectors 70 % of the
+/// time, 32 groups 91 %, for 10-20 % more cases/s; at 8 lanes 32 groups fill 86 %, 64 groups
+/// (512 cases) 93 %, for 0-8 % more cases per CPU-second (PredGuid and FNPAG, alternated)
+/// and 6 MB more peak memory on a 100,000-case Monte Carlo (64 against 57 MB).
+pub const GROUPS_PER_CHUNK: usize = 64;
 
 /// Counters for throughput reports.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
