@@ -89,7 +89,7 @@ fn regression_fnpag_predictive_lateral_ends_in_its_dead_band() {
 
 #[test]
 fn regression_corrector_period_cuts_predictions_and_keeps_the_match() {
-    // The default corrector (a 6 s period, stretched by its rules: phase 1 after half the
+    // The default corrector (an 8 s period, stretched by its rules: phase 1 after half the
     // time left to the switch, phase 2 doubling to 32 s while a cycle's first prediction
     // meets the tolerance; unfinished searches, a new phase and a reversal re-solve at once)
     // against a solve at every 1 s cycle, on the three vehicles at 15 deg/s: both match the

@@ -84,7 +84,7 @@ fn regression_venus_reference_case_captures_with_fnpag() {
     reference_case(
         "Venus",
         VENUS,
-        (2000.462133375515, 214.7608145650031, 5.307016121553146),
+        (1999.7615129858987, 214.7608145650031, 5.307016121553146),
     );
 }
 
@@ -106,7 +106,7 @@ fn regression_earth_reference_case_captures_with_fnpag() {
     reference_case(
         "Earth",
         EARTH,
-        (500.5673367859281, 123.22830867398915, 2.0067405446003757),
+        (500.4889282530812, 123.22830867398915, 2.0067405446003757),
     );
 }
 
@@ -119,7 +119,7 @@ fn regression_titan_reference_case_captures_with_fnpag() {
     reference_case(
         "Titan",
         TITAN,
-        (1700.0420192682714, 33.021131971768554, 2.09014606485922),
+        (1699.7521906390102, 33.021131971768554, 2.09014606485922),
     );
 }
 
@@ -128,7 +128,7 @@ fn regression_uranus_reference_case_captures_with_fnpag() {
     reference_case(
         "Uranus",
         URANUS,
-        (504173.2104050871, 238.21443858435143, 1.0272613636917447),
+        (504068.49336921994, 238.21556725121616, 1.027280018099071),
     );
 }
 
@@ -137,7 +137,7 @@ fn regression_neptune_reference_case_captures_with_fnpag() {
     reference_case(
         "Neptune",
         NEPTUNE,
-        (432725.05944017513, 1163.0632989966462, 5.535581600917147),
+        (432530.3096641797, 1163.0632989966462, 5.535631961509329),
     );
 }
 

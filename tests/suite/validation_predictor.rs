@@ -167,11 +167,11 @@ fn validation_predictor_matches_a_fine_fixed_step_predguid() {
 
 #[test]
 fn validation_predictor_matches_a_fine_fixed_step_fnpag() {
-    // 1 km, not 0.5: FNPAG's states include high-L/D skims that cross the COSPAR band
-    // boundary at 50 km (a 1.2 % density step, thesis Table 2.2) again and again, where any
-    // fixed step is first order; 0.5 s and 0.25 s references differ by up to 0.4 km there,
-    // and the adaptive predictor (closer to the converged answer) by up to 0.8 km from 0.5 s.
-    check_law("fnpag", 1.0);
+    // The 0.5 km, as PredGuid. FNPAG's states include high-L/D skims that cross the
+    // COSPAR band boundary at 50 km (a 1.2 % density step, thesis Table 2.2) again and
+    // again, where any fixed step is first order: predictions whose 0.5 s reference moves
+    // by a quarter of a km when its step is halved are left out (counted in the output).
+    check_law("fnpag", 0.5);
 }
 
 #[test]

@@ -101,6 +101,10 @@ pub struct FnpagLane {
     bank_slope: Option<f64>,
     /// The last bank search's final bracket width: the next one's probe.
     bank_probe: Option<f64>,
+    /// The last switch / bank search's step when all its points were clipped on one side
+    /// (no exit): the next one goes on from it (see `SearchSpec::carried_step`).
+    switch_clip_step: Option<f64>,
+    bank_clip_step: Option<f64>,
     predicted_apoapsis_km: f64,
     reversals: u32,
     phase_change_time_s: Option<f64>,
@@ -174,6 +178,8 @@ impl FnpagLane {
             cos_d: p.sigma_d_for_rad(start.nominal_lift_to_drag).cos(),
             bank_slope: None,
             bank_probe: None,
+            switch_clip_step: None,
+            bank_clip_step: None,
             predicted_apoapsis_km: f64::NAN,
             reversals: 0,
             phase_change_time_s: None,
@@ -210,6 +216,7 @@ impl FnpagLane {
             warm_slope: warm,
             probe,
             clip_bound: no_exit_bound_km(p),
+            carried_step: None,
         }
     }
 
@@ -255,13 +262,16 @@ impl FnpagLane {
             .switch_probe_s
             .unwrap_or(FIRST_SWITCH_PROBE_S)
             .max(p.switch_time_tolerance_s);
-        let spec = self.spec(
-            nav.t_s,
-            x_max,
-            p.switch_time_tolerance_s,
-            self.switch_slope,
-            probe,
-        );
+        let spec = SearchSpec {
+            carried_step: self.switch_clip_step,
+            ..self.spec(
+                nav.t_s,
+                x_max,
+                p.switch_time_tolerance_s,
+                self.switch_slope,
+                probe,
+            )
+        };
         let (rs, step) = RootSearch::new(t_s, spec);
         self.pending = Pending::Switch(rs);
         self.step_switch(nav, step)
@@ -274,6 +284,7 @@ impl FnpagLane {
                 if let Pending::Switch(rs) = &self.pending {
                     self.switch_slope = rs.slope().or(self.switch_slope);
                     self.switch_probe_s = rs.bracket_width().or(self.switch_probe_s);
+                    self.switch_clip_step = rs.clipped_step();
                     self.unconverged = rs.unfinished();
                 }
                 self.switch_time_s = Some(t);
@@ -303,15 +314,18 @@ impl FnpagLane {
 
     fn start_phase_two(&mut self) -> Request {
         let p = &self.p;
-        let spec = self.spec(
-            p.bank_max_rad.cos(),
-            p.bank_min_rad.cos(),
-            BANK_COS_TOLERANCE,
-            self.bank_slope,
-            self.bank_probe
-                .unwrap_or(FIRST_BANK_COS_PROBE)
-                .max(BANK_COS_TOLERANCE),
-        );
+        let spec = SearchSpec {
+            carried_step: self.bank_clip_step,
+            ..self.spec(
+                p.bank_max_rad.cos(),
+                p.bank_min_rad.cos(),
+                BANK_COS_TOLERANCE,
+                self.bank_slope,
+                self.bank_probe
+                    .unwrap_or(FIRST_BANK_COS_PROBE)
+                    .max(BANK_COS_TOLERANCE),
+            )
+        };
         let (rs, step) = RootSearch::new(self.cos_d, spec);
         self.pending = Pending::Bank(rs);
         self.step_bank(step)
@@ -324,6 +338,7 @@ impl FnpagLane {
                 if let Pending::Bank(rs) = &self.pending {
                     self.bank_slope = rs.slope().or(self.bank_slope);
                     self.bank_probe = rs.bracket_width().or(self.bank_probe);
+                    self.bank_clip_step = rs.clipped_step();
                     self.unconverged = rs.unfinished();
                     self.period_s = if rs.met_at_first() {
                         (2.0 * self.period_s).min(self.p.max_corrector_period_s)

@@ -41,6 +41,10 @@ pub struct SearchSpec {
     pub probe: f64,
     /// A no-exit point's true miss is below this (< 0): over a slope, the step away from it.
     pub clip_bound: f64,
+    /// The last step of the previous cycle's search when all its points were clipped on one
+    /// side ([`RootSearch::clipped_step`]): this search's steps away from a clipped point
+    /// go on doubling from it instead of starting again from the bound over the slope.
+    pub carried_step: Option<f64>,
 }
 
 /// Root of an increasing f(x) on [x_min, x_max] from a first guess, with a warm slope from
@@ -84,7 +88,7 @@ impl RootSearch {
             tol_f: spec.tol_f,
             iter: 0,
             warm_slope: spec.warm_slope.filter(|d| d.is_finite() && *d > 0.0),
-            probe: None,
+            probe: spec.carried_step.filter(|s| s.is_finite() && *s > 0.0),
             current: x0,
             lo: None,
             hi: None,
@@ -105,6 +109,18 @@ impl RootSearch {
     /// The first prediction already met the tolerance.
     pub fn met_at_first(&self) -> bool {
         self.iter == 1 && self.best.is_some_and(|b| b.f.abs() <= self.tol_f)
+    }
+
+    /// The last step away from a clipped point, when every point of this search was clipped
+    /// on the same side and it ended without saturating (the next cycle's carried step):
+    /// the root lies further than the search got, so the next one must not crawl back up
+    /// from the bound over a slope measured elsewhere.
+    pub fn clipped_step(&self) -> Option<f64> {
+        let one_sided = self.lo.is_some() != self.hi.is_some();
+        let all_clipped = self.best.is_some_and(|b| b.clipped);
+        (one_sided && all_clipped && !self.saturated && !self.narrow)
+            .then_some(self.probe)
+            .flatten()
     }
 
     /// The width of the final bracket (the next cycle's probe), when both ends were found.
@@ -272,6 +288,7 @@ mod tests {
             warm_slope: Some(1.0),
             probe: 1.0,
             clip_bound: -2.0,
+            carried_step: None,
         }
     }
 
@@ -336,6 +353,25 @@ mod tests {
         // The clipped point's true miss is below -2 (the bound); slope 1: the next x is 7.
         assert_eq!(rs.feed(-MISS_CLIP_KM), Step::Predict(7.0));
         assert_eq!(rs.feed(-MISS_CLIP_KM), Step::Predict(11.0));
+    }
+
+    /// A search that ends with every point clipped on one side hands its last step on: the
+    /// next search starts by doubling it (from x0 = 5 with slope 1: steps 2, 4 end at 11;
+    /// carried, the next from 11 steps 8 to 19), and a search that found an unclipped point
+    /// hands nothing on.
+    #[test]
+    fn an_all_clipped_search_carries_its_step() {
+        let (mut rs, _) = RootSearch::new(5.0, spec(3));
+        assert_eq!(rs.feed(-MISS_CLIP_KM), Step::Predict(7.0));
+        assert_eq!(rs.feed(-MISS_CLIP_KM), Step::Predict(11.0));
+        assert_eq!(rs.feed(-MISS_CLIP_KM), Step::Done(11.0));
+        assert_eq!(rs.clipped_step(), Some(4.0));
+        let mut sp = spec(3);
+        sp.carried_step = rs.clipped_step();
+        let (mut rs, _) = RootSearch::new(11.0, sp);
+        assert_eq!(rs.feed(-MISS_CLIP_KM), Step::Predict(19.0));
+        assert_eq!(rs.feed(-0.2), Step::Done(19.0));
+        assert_eq!(rs.clipped_step(), None);
     }
 
     /// J = 3 (x - 7.3)^2 + 5: one parabola step from any centre lands on the vertex.
