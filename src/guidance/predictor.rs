@@ -332,6 +332,13 @@ struct Lanes {
     t: F64v,
     /// Next adaptive step, s.
     h: F64v,
+    /// Adaptive only: the derivative at `y` with the bank (`k_cos`, `k_sin`) of the last
+    /// attempt, valid in the lanes of `k_valid` (first same as last: an accepted step's
+    /// seventh stage is the next step's first; a rejected one keeps its first).
+    k: State,
+    k_cos: F64v,
+    k_sin: F64v,
+    k_valid: F64v,
     act: BankState,
     first: F64v,
     second: F64v,
@@ -375,6 +382,15 @@ impl Lanes {
             },
             t: z,
             h: F64v::ONE,
+            k: State {
+                r: V3::splat([0.0; 3]),
+                v: V3::splat([0.0; 3]),
+                heat_load_j_cm2: z,
+                time_s: z,
+            },
+            k_cos: z,
+            k_sin: z,
+            k_valid: z,
             act: BankState {
                 bank_rad: z,
                 rate_rad_s: z,
@@ -409,6 +425,7 @@ impl Lanes {
         put(&mut self.p.density_scale, lane, m.density_scale);
         put(&mut self.t, lane, 0.0);
         put(&mut self.h, lane, step_s);
+        put(&mut self.k_valid, lane, 0.0);
         put(&mut self.act.bank_rad, lane, j.bank_rad);
         put(&mut self.act.rate_rad_s, lane, j.bank_rate_rad_s);
         let pr = &j.request.profile;
@@ -688,8 +705,15 @@ fn advance<A: DensityModel>(
             F64v::splat(f64::from_bits(u64::MAX)),
         ),
         Some(a) => {
-            let k1 = dy.derivative(&v.y, &v.p);
-            let (y5, er, ev, _) = rk45::step(dy, &v.y, &k1, &v.p, h);
+            // The stored first stage where it is the derivative this step would compute
+            // (same state, same bank bits): the same result, one evaluation fewer.
+            let reuse = v.k_valid & v.p.cos_bank.simd_eq(v.k_cos) & v.p.sin_bank.simd_eq(v.k_sin);
+            let k1 = if (active & !reuse).any() {
+                State::select(reuse, &v.k, &dy.derivative(&v.y, &v.p))
+            } else {
+                v.k
+            };
+            let (y5, er, ev, k7) = rk45::step(dy, &v.y, &k1, &v.p, h);
             let err = (er / F64v::splat(a.position_tolerance_km))
                 .max(ev / F64v::splat(a.velocity_tolerance_km_s));
             let ok = err.simd_le(F64v::ONE) | h.simd_le(F64v::splat(MIN_STEP_S));
@@ -703,6 +727,10 @@ fn advance<A: DensityModel>(
             // wanted before the cut.
             let grown = (cut & ok).select(v.h.max(next), next);
             v.h = active.select(grown, v.h);
+            v.k = State::select(ok, &k7, &k1);
+            v.k_cos = v.p.cos_bank;
+            v.k_sin = v.p.sin_bank;
+            v.k_valid = active;
             (y5, ok)
         }
     };

@@ -190,3 +190,43 @@ fn validation_events_are_located_inside_the_step() {
     );
     assert_eq!(exit.exit_time_s, Some(exit.final_time_s));
 }
+
+#[test]
+fn invariance_fnpag_bits_whatever_threads_lanes_and_order() {
+    // FNPAG's adaptive predictor reuses a lane's last derivative (first same as last) only
+    // where it is the one the step would compute, so its predictions (and the closed loop)
+    // must not depend on what shares a vector: a 12 x 8 grid (speed 5.5-6.5 km/s, FPA -17
+    // to -10.5 deg, 15 deg/s actuator) flown with 2 threads x 8 lanes, 1 thread x 1 lane,
+    // 3 lanes per group and shuffled gives the same bits.
+    let base = scenario(&["guidance.mode=fnpag", "vehicle.max_bank_rate_deg_s=15"]);
+    let cfg = config(&base);
+    let cases: Vec<CaseSpec> = (0..96)
+        .map(|i| {
+            let mut s = base.clone();
+            s.entry.inertial_speed_km_s = Some(5.5 + (i % 12) as f64 / 11.0);
+            s.entry.flight_path_angle_deg = -17.0 + 6.5 * (i / 12) as f64 / 7.0;
+            case_from_scenario(&s, &cfg, false)
+        })
+        .collect();
+    let run = |threads, lanes, cases: &[CaseSpec]| -> Vec<Vec<u64>> {
+        run_batch(&with(&cfg, threads, lanes), cases)
+            .iter()
+            .map(|o| bits(&o.summary))
+            .collect()
+    };
+    let reference = run(2, 8, &cases);
+    let matched = reference.iter().filter(|b| b[0] == 0).count();
+    println!("FNPAG grid: {matched} of 96 target matches");
+    assert!(matched > 20, "{matched}");
+    assert!(run(1, 1, &cases) == reference, "1 thread x 1 lane differs");
+    assert!(run(2, 3, &cases) == reference, "3 lanes per group differs");
+    let perm: Vec<usize> = (0..96).map(|i| (i * 37 + 5) % 96).collect();
+    let shuffled: Vec<CaseSpec> = perm.iter().map(|&i| cases[i].clone()).collect();
+    for (k, b) in run(2, 8, &shuffled).iter().enumerate() {
+        assert_eq!(
+            b, &reference[perm[k]],
+            "case {} differs when shuffled",
+            perm[k]
+        );
+    }
+}
