@@ -569,6 +569,50 @@ fn validation_wind_vector_is_east_and_north() {
 }
 
 #[test]
+fn validation_inv_fifth_root_matches_powf() {
+    // The step controller's x^(-1/5) against libm's powf: within 1e-5 relative (three Newton
+    // steps from the bit-pattern guess, within 7.4 %, reach 2.6e-6 in exact arithmetic) over every
+    // binade of the normal range, 64 points each, and on a fine grid of the controller's
+    // working range [1e-12, 1e4].
+    use aerocap_kernels::fastmath;
+    let check = |x: f64| {
+        let got = fastmath::inv_fifth_root(F64v::splat(x)).to_array()[0];
+        let want = x.powf(-0.2);
+        let rel = ((got - want) / want).abs();
+        assert!(
+            rel <= 1e-5,
+            "inv_fifth_root({x}) = {got} vs {want}: {rel:e}"
+        );
+        rel
+    };
+    let mut worst = 0.0f64;
+    for e in -1022..1024 {
+        for k in 0..64 {
+            worst = worst.max(check((1.0 + k as f64 / 64.0) * 2f64.powi(e)));
+        }
+    }
+    let mut x = 1e-12f64;
+    while x <= 1e4 {
+        worst = worst.max(check(x));
+        x *= 1.0 + 1e-4;
+    }
+    println!("inv_fifth_root: worst relative error {worst:e}");
+    assert!(
+        worst > 0.0,
+        "an exact result everywhere would mean the test compares nothing"
+    );
+    let xs: [f64; aerocap_kernels::LANES] =
+        std::array::from_fn(|i| 0.37 * 10f64.powi(i as i32 - 3));
+    let v = fastmath::inv_fifth_root(F64v::new(xs)).to_array();
+    for (i, &xi) in xs.iter().enumerate() {
+        assert_eq!(
+            v[i],
+            fastmath::inv_fifth_root(F64v::splat(xi)).to_array()[0]
+        );
+    }
+}
+
+#[test]
 fn validation_fast_exp_matches_libm() {
     // The hot path's exp against the platform's correctly rounded-or-nearly f64::exp over the
     // clamped range: within 2 ulp (relative 4.5e-16) everywhere, on a 1e-3 grid and on the
