@@ -130,6 +130,7 @@ fn guidance(c: &mut Criterion) {
         step_s: pg.predictor.step_s,
         max_time_s: pg.predictor.max_time_s,
         actuator_step_s: 0.5,
+        floor_altitude_km: pg.predictor.floor_altitude_km,
         adaptive: None,
         tiers: StepTiers::NONE, // the fixed step everywhere
         coast: aerocap::scenario::CoastKind::Zonal,

@@ -5,9 +5,10 @@
 //! - atmospheric exit (climbing above the interface): the orbit is carried to its first
 //!   apoapsis by the run's coast ([`aerocap_kernels::coast`] under the zonal field, or the
 //!   exit state's two-body orbit); apoapsis +inf if hyperbolic;
-//! - capture, apoapsis -inf: altitude 0, or inertial energy below -mu / r_interface (the
-//!   vehicle can never climb back to the interface: drag only removes energy), or the
-//!   prediction outlasting `max_time_s`.
+//! - capture, apoapsis -inf: descending through the law's floor altitude (0: the surface;
+//!   a few km above it on Mars, where no descending prediction comes back out), or inertial
+//!   energy below -mu / r_interface (the vehicle can never climb back to the interface: drag
+//!   only removes energy), or the prediction outlasting `max_time_s`.
 //!
 //! The bank follows the profile through the actuator model ([`aerocap_kernels::actuator`]),
 //! so a prediction carries the rate-limited reversal its law is about to command. A step that
@@ -21,6 +22,7 @@
 use crate::scenario::rules::{check_table, Rule};
 use crate::scenario::{from_table, CoastKind, ScenarioError};
 use aerocap_kernels::actuator::{slew, BankLimits, BankState, Via};
+use aerocap_kernels::fastmath;
 use aerocap_kernels::AtmosphereModel;
 use aerocap_kernels::{
     coast, rk4, rk45, DensityModel, Dynamics, F64v, LaneParams, Planet, State, LANES, V3,
@@ -37,6 +39,8 @@ pub struct PredictorSettings {
     /// Step cap while the actuator moves, s (the bank is held at its mid-step value, so a
     /// reversal needs the truth's resolution).
     pub actuator_step_s: f64,
+    /// A prediction descending through this altitude ends as a crash, km.
+    pub floor_altitude_km: f64,
     /// Adaptive Dormand-Prince 5(4) when set (else fixed-step RK4).
     pub adaptive: Option<Adaptive>,
     /// Fixed step only: the step by altitude (see [`StepTiers`]).
@@ -61,6 +65,8 @@ pub struct PredictorTable {
     pub step_s: f64,
     pub max_time_s: f64,
     pub actuator_step_s: f64,
+    /// A prediction descending through this altitude ends as a crash (0: the surface), km.
+    pub floor_altitude_km: f64,
     /// 0: fixed-step RK4 at `step_s`; > 0: adaptive Dormand-Prince 5(4) with this velocity
     /// error per step (km/s) and 1000 s times it as the position error (km).
     pub tolerance_km_s: f64,
@@ -77,6 +83,7 @@ pub const PREDICTOR_RULES: &[Rule] = &[
     Rule::closed("step_s", 1e-3, 60.0, "s"),
     Rule::positive("max_time_s", "s"),
     Rule::closed("actuator_step_s", 1e-3, 60.0, "s"),
+    Rule::closed("floor_altitude_km", 0.0, 1.0e4, "km (0 = the surface)"),
     Rule::closed("tolerance_km_s", 0.0, 1e-3, "km/s (0 = fixed step)"),
     Rule::closed("max_step_s", 1e-3, 600.0, "s"),
     Rule::closed("thin_density_kg_m3", 0.0, 1.0, "kg/m^3 (0 = off)"),
@@ -111,6 +118,22 @@ impl PredictorTable {
         from_table(&prefix, table)
     }
 
+    /// The floor must lie below the atmospheric interface, where every pass starts.
+    pub fn check_floor(
+        &self,
+        law_prefix: &str,
+        interface_altitude_km: f64,
+    ) -> Result<(), ScenarioError> {
+        if self.floor_altitude_km < interface_altitude_km {
+            return Ok(());
+        }
+        Err(ScenarioError::range(
+            &format!("{law_prefix}.predictor.floor_altitude_km"),
+            self.floor_altitude_km,
+            &format!("[0, {interface_altitude_km}) km (below atmosphere.interface_altitude_km)"),
+        ))
+    }
+
     /// The settings, the fixed step's tiers placed on the nominal `atmosphere` (None: no
     /// tiers, `step_s` everywhere).
     pub fn settings(&self, atmosphere: Option<&AtmosphereModel>) -> PredictorSettings {
@@ -122,6 +145,7 @@ impl PredictorTable {
             step_s: self.step_s,
             max_time_s: self.max_time_s,
             actuator_step_s: self.actuator_step_s,
+            floor_altitude_km: self.floor_altitude_km,
             adaptive: (self.tolerance_km_s > 0.0).then_some(Adaptive {
                 velocity_tolerance_km_s: self.tolerance_km_s,
                 position_tolerance_km: self.tolerance_km_s * POSITION_PER_VELOCITY_TOLERANCE_S,
@@ -475,6 +499,8 @@ pub fn serve<A: DensityModel, T: Copy>(
     let e_floor = F64v::splat(-dy.planet.mu_km3_s2 / r_iface);
     let iface2 = F64v::splat(r_iface * r_iface);
     let radius2 = F64v::splat(dy.planet.radius_km * dy.planet.radius_km);
+    let r_floor = dy.planet.radius_km + settings.floor_altitude_km;
+    let floor2 = F64v::splat(r_floor * r_floor);
     let mu2 = F64v::splat(dy.planet.mu_km3_s2 * dy.planet.mu_km3_s2);
     let t_max = F64v::splat(settings.max_time_s);
     let zonal = settings.coast == CoastKind::Zonal;
@@ -520,7 +546,8 @@ pub fn serve<A: DensityModel, T: Copy>(
         let rdot = y1.r.dot(y1.v);
         let excess = F64v::HALF.mul_add(v2, -e_floor);
         let exited = accepted & r2.simd_ge(iface2) & rdot.simd_gt(F64v::ZERO);
-        let crashed = accepted & r2.simd_le(radius2);
+        let crashed =
+            accepted & (r2.simd_le(radius2) | (r2.simd_le(floor2) & rdot.simd_le(F64v::ZERO)));
         let trapped = accepted & (excess * excess * r2).simd_lt(mu2);
         let timed = accepted & t1.simd_ge(t_max);
         v.y = State::select(accepted, &y1, &v.y);
@@ -717,11 +744,12 @@ fn advance<A: DensityModel>(
             let err = (er / F64v::splat(a.position_tolerance_km))
                 .max(ev / F64v::splat(a.velocity_tolerance_km_s));
             let ok = err.simd_le(F64v::ONE) | h.simd_le(F64v::splat(MIN_STEP_S));
-            // h_next = h * clamp(0.9 err^(-1/5), 0.2, 4); a finite guard for err = 0.
-            let fac = (F64v::splat(SAFETY)
-                * err.max(F64v::splat(1e-12)).powf_simd(F64v::splat(-0.2)))
-            .max(F64v::splat(SHRINK_MIN))
-            .min(F64v::splat(GROW_MAX));
+            // h_next = h * clamp(0.9 err^(-1/5), 0.2, 4); a finite guard for err = 0. The
+            // root within 1e-5 by Newton steps (a general power cost 4 % of the FNPAG Monte
+            // Carlo): the step follows the error as closely, bit for bit the same each run.
+            let fac = (F64v::splat(SAFETY) * fastmath::inv_fifth_root(err.max(F64v::splat(1e-12))))
+                .max(F64v::splat(SHRINK_MIN))
+                .min(F64v::splat(GROW_MAX));
             let next = (h * fac).max(F64v::splat(MIN_STEP_S));
             // After an accepted cut step the next one starts from the step size the control
             // wanted before the cut.

@@ -135,6 +135,18 @@ fn validation_bad_inputs_are_named() {
             "(-90, 90)",
         ),
         (&["sim.threads=-1"], None, "sim.threads", "invalid value"),
+        (
+            &["guidance.fnpag.predictor.floor_altitude_km=131.1"],
+            None,
+            "guidance.fnpag.predictor.floor_altitude_km",
+            "below atmosphere.interface_altitude_km",
+        ),
+        (
+            &["guidance.predguid.predictor.floor_altitude_km=-1"],
+            None,
+            "guidance.predguid.predictor.floor_altitude_km",
+            "[0, 10000]",
+        ),
     ];
     for (sets, user, field, text) in table {
         let e = err(*user, sets);

@@ -84,7 +84,7 @@ fn regression_venus_reference_case_captures_with_fnpag() {
     reference_case(
         "Venus",
         VENUS,
-        (1999.7615129858987, 214.7608145650031, 5.307016121553146),
+        (1999.7615080419882, 214.7608145650031, 5.307016121553146),
     );
 }
 
@@ -106,7 +106,7 @@ fn regression_earth_reference_case_captures_with_fnpag() {
     reference_case(
         "Earth",
         EARTH,
-        (500.4889282530812, 123.22830867398915, 2.0067405446003757),
+        (500.488910643865, 123.22830867398915, 2.0067405446003757),
     );
 }
 
@@ -119,7 +119,7 @@ fn regression_titan_reference_case_captures_with_fnpag() {
     reference_case(
         "Titan",
         TITAN,
-        (1699.7521906390102, 33.021131971768554, 2.09014606485922),
+        (1699.752200446762, 33.021131971768554, 2.09014606485922),
     );
 }
 
@@ -128,7 +128,7 @@ fn regression_uranus_reference_case_captures_with_fnpag() {
     reference_case(
         "Uranus",
         URANUS,
-        (504068.49336921994, 238.21556725121616, 1.027280018099071),
+        (504080.78203507303, 238.21654324748494, 1.0272905304881192),
     );
 }
 
@@ -137,7 +137,7 @@ fn regression_neptune_reference_case_captures_with_fnpag() {
     reference_case(
         "Neptune",
         NEPTUNE,
-        (432530.3096641797, 1163.0632989966462, 5.535631961509329),
+        (432801.4206825942, 1163.0632989966462, 5.535631961738561),
     );
 }
 

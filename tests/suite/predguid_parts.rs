@@ -153,6 +153,7 @@ fn validation_predictor_matches_the_truth_integration() {
             step_s,
             max_time_s: 1500.0,
             actuator_step_s: 0.5,
+            floor_altitude_km: 0.0, // crashes at the surface
             adaptive: None,
             tiers: StepTiers::NONE, // the fixed step everywhere
             coast: aerocap::scenario::CoastKind::Zonal,

@@ -99,6 +99,7 @@ fn check_law(law: &str, bound_km: f64) {
         step_s: reference_step_s,
         max_time_s: settings.max_time_s,
         actuator_step_s: reference_step_s,
+        floor_altitude_km: 0.0, // crashes at the surface
         adaptive: None,
         tiers: StepTiers::NONE, // the fixed step everywhere
         coast: aerocap::scenario::CoastKind::Zonal,

@@ -130,6 +130,8 @@ impl PredGuidParams {
         let g: Table = from_table(PREFIX, table.clone())?;
         let s = ctx.scenario;
         let f = |k: &str| format!("{PREFIX}.{k}");
+        g.predictor
+            .check_floor(PREFIX, s.atmosphere.interface_altitude_km)?;
         if g.bank_max_deg < g.bank_min_deg {
             return Err(ScenarioError::range(
                 &f("bank_max_deg"),
