@@ -458,7 +458,12 @@ impl Lanes {
         put(&mut self.switch, lane, pr.switch_after_s);
         put(&mut self.via, lane, pr.via.code());
         let (s1, c1) = pr.first_rad.sin_cos();
-        let (s2, c2) = pr.second_rad.sin_cos();
+        // A constant profile (most requests) needs one sine and cosine.
+        let (s2, c2) = if pr.second_rad.to_bits() == pr.first_rad.to_bits() {
+            (s1, c1)
+        } else {
+            pr.second_rad.sin_cos()
+        };
         put(&mut self.first_cs.0, lane, c1);
         put(&mut self.first_cs.1, lane, s1);
         put(&mut self.second_cs.0, lane, c2);

@@ -98,6 +98,8 @@ pub struct FnpagLane {
     sigma_d_rad: f64,
     /// Phase 2: cos(sigma_d) and its warm slope.
     cos_d: f64,
+    /// acos(cos_d), rad (kept with it: the 1 Hz commands read it every cycle).
+    bank_d_rad: f64,
     bank_slope: Option<f64>,
     /// The last bank search's final bracket width: the next one's probe.
     bank_probe: Option<f64>,
@@ -176,6 +178,7 @@ impl FnpagLane {
             switch_probe_s: None,
             sigma_d_rad: p.sigma_d_for_rad(start.nominal_lift_to_drag),
             cos_d: p.sigma_d_for_rad(start.nominal_lift_to_drag).cos(),
+            bank_d_rad: p.sigma_d_for_rad(start.nominal_lift_to_drag).cos().acos(),
             bank_slope: None,
             bank_probe: None,
             switch_clip_step: None,
@@ -347,6 +350,7 @@ impl FnpagLane {
                     };
                 }
                 self.cos_d = c;
+                self.bank_d_rad = c.clamp(-1.0, 1.0).acos();
                 self.pending = Pending::None;
                 Request::Done
             }
@@ -356,7 +360,7 @@ impl FnpagLane {
     /// The bank magnitude commanded in the current phase, rad.
     fn current_magnitude_rad(&self) -> f64 {
         match self.phase {
-            Phase::Two => self.cos_d.clamp(-1.0, 1.0).acos(),
+            Phase::Two => self.bank_d_rad,
             _ => self.p.sigma0_rad,
         }
     }
@@ -610,7 +614,7 @@ impl LaneGuidance for FnpagLane {
             self.phase_change_time_s = Some(nav.t_s);
         }
         let magnitude = match self.phase {
-            Phase::Two => self.cos_d.clamp(-1.0, 1.0).acos(),
+            Phase::Two => self.bank_d_rad,
             _ => self.p.sigma0_rad,
         };
         Some(BankCommand {
@@ -625,7 +629,7 @@ impl LaneGuidance for FnpagLane {
 
     fn telemetry(&self) -> Telemetry {
         let desired = match self.phase {
-            Phase::Two => self.cos_d.clamp(-1.0, 1.0).acos(),
+            Phase::Two => self.bank_d_rad,
             _ => self.p.sigma0_rad,
         };
         Telemetry {
