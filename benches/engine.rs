@@ -13,7 +13,7 @@ use std::hint::black_box;
 
 fn setup() -> (Scenario, RunConfig) {
     let s = Scenario::default_thesis();
-    let cfg = RunConfig::from_scenario(&s).unwrap();
+    let cfg = aerocap::setup::run_config(&s).unwrap();
     (s, cfg)
 }
 
@@ -61,14 +61,14 @@ fn kernels(c: &mut Criterion) {
 fn batch(c: &mut Criterion) {
     let (mut s, _) = setup();
     s.guidance.mode = aerocap::scenario::MODE_CONSTANT_BANK.into();
-    let cfg = RunConfig::from_scenario(&s).unwrap();
+    let cfg = aerocap::setup::run_config(&s).unwrap();
     batch_bench(c, "open_loop_batch", &s, &cfg, 2000);
     // Closed loop per law with the 15 deg/s actuator of the acceptance runs.
     for law in ["predguid", "fnpag"] {
         let (mut s, _) = setup();
         s.guidance.mode = law.into();
         s.vehicle.max_bank_rate_deg_s = 15.0;
-        let cfg = RunConfig::from_scenario(&s).unwrap();
+        let cfg = aerocap::setup::run_config(&s).unwrap();
         batch_bench(c, &format!("closed_loop_{law}"), &s, &cfg, 200);
     }
 }

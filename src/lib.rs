@@ -17,6 +17,7 @@ pub mod plots;
 pub mod rng;
 pub mod scenario;
 pub mod schema;
+pub mod setup;
 pub mod simulate;
 pub mod store;
 pub mod study;

@@ -1,57 +1,13 @@
 //! The `simulate` job: one scenario, one case (a batch of one).
 
-use crate::engine::{
-    run_batch_with_stats, BankProgram, BatchStats, CaseOutput, CaseSpec, RunConfig, RunConfigError,
-};
-use crate::frames::entry_state;
-use crate::scenario::{Scenario, MODE_BANK_SCHEDULE, MODE_CONSTANT_BANK};
-use std::sync::Arc;
-
-/// The open-loop bank program of a scenario.
-pub fn bank_program(s: &Scenario) -> BankProgram {
-    match s.guidance.mode.as_str() {
-        MODE_CONSTANT_BANK => BankProgram::Constant {
-            bank_rad: s.guidance.constant_bank_deg.to_radians(),
-        },
-        MODE_BANK_SCHEDULE => BankProgram::Schedule {
-            time_s: Arc::from(s.guidance.bank_schedule_time_s.clone()),
-            bank_rad: s
-                .guidance
-                .bank_schedule_deg
-                .iter()
-                .map(|b| b.to_radians())
-                .collect::<Vec<_>>()
-                .into(),
-        },
-        _ => BankProgram::ClosedLoop,
-    }
-}
-
-/// The case a scenario describes.
-pub fn case_from_scenario(s: &Scenario, cfg: &RunConfig, record: bool) -> CaseSpec {
-    let e = entry_state(&cfg.planet, &s.entry);
-    CaseSpec {
-        r0_km: e.r_km.to_array(),
-        v0_km_s: e.v_km_s.to_array(),
-        ballistic_coefficient_kg_m2: s.vehicle.ballistic_coefficient_kg_m2,
-        lift_to_drag: s.vehicle.lift_to_drag,
-        density_scale: s.atmosphere.density_scale,
-        nose_radius_m: s.vehicle.nose_radius_m,
-        bank: bank_program(s),
-        nominal_ballistic_coefficient_kg_m2: s.vehicle.ballistic_coefficient_kg_m2,
-        nominal_lift_to_drag: s.vehicle.lift_to_drag,
-        record,
-        density_gm: None,
-        density_profile_weight: 0.0,
-        wind_scale: s.atmosphere.wind_scale,
-        trajectory_sink: None,
-        navigation: None,
-    }
-}
+use crate::engine::{run_batch_with_stats, BatchStats, CaseOutput, CaseSpec, RunConfig};
+use crate::scenario::Scenario;
+pub use crate::setup::{bank_program, case_from_scenario};
+use crate::setup::{run_config, SetupError};
 
 /// Fly the scenario's case.
-pub fn simulate(s: &Scenario, record: bool) -> Result<(CaseOutput, BatchStats), RunConfigError> {
-    let cfg = RunConfig::from_scenario(s)?;
+pub fn simulate(s: &Scenario, record: bool) -> Result<(CaseOutput, BatchStats), SetupError> {
+    let cfg = run_config(s)?;
     let case = case_from_scenario(s, &cfg, record);
     let (mut out, stats) = run_batch_with_stats(&cfg, std::slice::from_ref(&case));
     Ok((out.remove(0), stats))
@@ -65,7 +21,7 @@ pub fn simulate_to(
     path: Option<&std::path::Path>,
     metadata: &[(String, String)],
 ) -> Result<(CaseOutput, BatchStats, u64), SimulateError> {
-    let cfg = RunConfig::from_scenario(s)?;
+    let cfg = run_config(s)?;
     let mut case = case_from_scenario(s, &cfg, path.is_some());
     let writer = path
         .map(|p| crate::output::TrajectoryWriter::create(p, metadata))
@@ -95,7 +51,7 @@ pub fn simulate_to(
 #[derive(Debug, thiserror::Error)]
 pub enum SimulateError {
     #[error(transparent)]
-    Config(#[from] RunConfigError),
+    Config(#[from] SetupError),
     #[error(transparent)]
     Output(#[from] crate::output::OutputError),
     #[error("trajectory stream: {0}")]

@@ -126,7 +126,7 @@ pub fn theoretical(
 ) -> Result<Vec<TheoreticalCorridor>, ScenarioError> {
     let mut base = s.clone();
     base.guidance.mode = MODE_CONSTANT_BANK.to_string();
-    let cfg = RunConfig::from_scenario(&base)
+    let cfg = crate::setup::run_config(&base)
         .map_err(|e| ScenarioError::range("atmosphere", e.to_string(), "a loadable model"))?;
     // One bracket per (speed, bank, criterion): lo is steep (negative expected), hi shallow.
     const JOBS: [(f64, Criterion); 5] = [

@@ -5,7 +5,7 @@ use super::corridor::{
 };
 use super::dataset::summary_columns;
 use super::grid::{speed_fpa_grid, GridPoint};
-use crate::engine::{run_batch_observed, BatchStats, RunConfig, Summary};
+use crate::engine::{run_batch_observed, BatchStats, Summary};
 use crate::montecarlo::CampaignError;
 use crate::output::{standard_metadata, write_parquet_atomic, Column, Progress, ProgressMode};
 use crate::plots;
@@ -46,7 +46,7 @@ pub fn corridor(
             super::MAX_GRID_CASES
         )));
     }
-    let cfg = RunConfig::from_scenario(s)?;
+    let cfg = crate::setup::run_config(s)?;
     let (points, cases) = speed_fpa_grid(s, &cfg, speeds, fpas)?;
     let bar = Progress::start(progress, "corridor", cases.len() as u64, 0);
     let (outs, stats) = run_batch_observed(&cfg, &cases, Some(bar.counter()));

@@ -3,7 +3,7 @@
 use super::args::ScenarioArgs;
 use super::{command_line, load, print_stats, CliResult};
 use aerocap::budget;
-use aerocap::engine::{run_batch_with_stats, RunConfig};
+use aerocap::engine::run_batch_with_stats;
 use aerocap::output::{render_summary, standard_metadata};
 use aerocap::scenario::DEFAULT_SCENARIO_TOML;
 use std::path::Path;
@@ -12,14 +12,19 @@ pub fn scenario(sc: &ScenarioArgs, raw: bool) -> CliResult {
     if raw {
         print!("{DEFAULT_SCENARIO_TOML}");
     } else {
-        print!("{}", load(sc)?.to_toml());
+        let s = load(sc)?;
+        print!("{}", s.to_toml());
+        if let Some(d) = aerocap::setup::derived_constants(&s).map_err(|e| e.to_string())? {
+            print!("\n{}", d.to_toml_comment());
+        }
     }
     Ok(())
 }
 
 pub fn simulate(sc: &ScenarioArgs, out: Option<&Path>, json: bool) -> CliResult {
     let s = load(sc)?;
-    let md = standard_metadata(&s.to_toml(), &command_line());
+    let mut md = standard_metadata(&s.to_toml(), &command_line());
+    md.extend(aerocap::setup::derived_metadata(&s).map_err(|e| e.to_string())?);
     let path = out.map(|d| d.join("trajectory.parquet"));
     let (o, st, rows) =
         aerocap::simulate::simulate_to(&s, path.as_deref(), &md).map_err(|e| e.to_string())?;
@@ -65,7 +70,7 @@ pub fn throughput(
         ));
     }
     let base = load(sc)?;
-    let cfg = RunConfig::from_scenario(&base).map_err(|e| e.to_string())?;
+    let cfg = aerocap::setup::run_config(&base).map_err(|e| e.to_string())?;
     let specs =
         aerocap::simulate::spread_cases(&base, &cfg, cases, fpa_spread_deg, speed_spread_km_s)
             .map_err(|e| e.to_string())?;

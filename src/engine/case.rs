@@ -62,6 +62,16 @@ pub struct CaseSpec {
     pub trajectory_sink: Option<super::record::SinkHandle>,
     /// Navigation errors of the guidance's state (Monte Carlo); `None`: perfect navigation.
     pub navigation: Option<NavigationErrors>,
+    /// A step of the truth density at a time (setup's stress cases, `crate::setup::reserve`):
+    /// the factor multiplies the truth density from then on.
+    pub density_step: Option<DensityStep>,
+}
+
+/// A step change of the truth density: x `factor` from `after_s` after entry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DensityStep {
+    pub after_s: f64,
+    pub factor: f64,
 }
 
 /// One case's navigation errors (`super::navigation`): inertial frame.

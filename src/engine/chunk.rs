@@ -61,6 +61,7 @@ pub(crate) struct Slot {
     /// The case's density profile weight (0: mean profile) and its base density factor.
     pub profile_weight: f64,
     pub base_density_scale: f64,
+    pub density_step: Option<crate::engine::DensityStep>,
     pub case: usize,
     pub steps: u64,
     pub trajectory: Option<Trajectory>,
@@ -81,9 +82,14 @@ pub(crate) struct Slot {
 
 impl Slot {
     /// The truth density factor now (None: constant, the case's `density_scale` as loaded):
-    /// base x Gauss-Markov (1 + delta) x the profile factor at the lane's altitude.
-    fn density_scale(&self, cfg: &RunConfig, r_km: [f64; 3]) -> Option<f64> {
-        if self.gm.is_none() && self.profile_weight == 0.0 {
+    /// base x Gauss-Markov (1 + delta) x the profile factor at the lane's altitude x the
+    /// density step once its time has come.
+    fn density_scale(&self, cfg: &RunConfig, r_km: [f64; 3], t_s: f64) -> Option<f64> {
+        let step = self
+            .density_step
+            .filter(|d| t_s >= d.after_s)
+            .map_or(1.0, |d| d.factor);
+        if self.gm.is_none() && self.profile_weight == 0.0 && self.density_step.is_none() {
             return None;
         }
         let base = self
@@ -91,10 +97,10 @@ impl Slot {
             .as_ref()
             .map_or(self.base_density_scale, GmLane::scale);
         if self.profile_weight == 0.0 {
-            return Some(base);
+            return Some(base * step);
         }
         let h = DVec3::from(r_km).length() - cfg.planet.radius_km;
-        Some(base * cfg.atmosphere.profile_factor(h, self.profile_weight))
+        Some(base * cfg.atmosphere.profile_factor(h, self.profile_weight) * step)
     }
 }
 
@@ -156,6 +162,7 @@ impl Group {
             gm,
             profile_weight: c.density_profile_weight,
             base_density_scale: c.density_scale,
+            density_step: c.density_step,
             case: index,
             steps: 0,
             trajectory: c
@@ -170,7 +177,7 @@ impl Group {
         });
         if let Some(k) = self.slots[lane]
             .as_ref()
-            .and_then(|s| s.density_scale(cfg, c.r0_km))
+            .and_then(|s| s.density_scale(cfg, c.r0_km, 0.0))
         {
             set(&mut self.lanes.p.density_scale, lane, k);
         }
@@ -248,7 +255,7 @@ impl Group {
                 let pair = pairs.map(|(a, b)| (get(a, lane), get(b, lane)));
                 g.advance_with(get(phi, lane), pair.filter(|_| g.wants_pair()));
             }
-            if let Some(k) = s.density_scale(cfg, lanes.y.r.lane(lane)) {
+            if let Some(k) = s.density_scale(cfg, lanes.y.r.lane(lane), get(lanes.t, lane)) {
                 set(&mut lanes.p.density_scale, lane, k);
             }
         }

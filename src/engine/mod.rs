@@ -22,9 +22,9 @@ mod record;
 mod summary;
 
 pub use batch::{run_batch, run_batch_observed, run_batch_with_stats, BatchStats};
-pub use case::{BankProgram, CaseSpec, GaussMarkov, NavigationErrors};
+pub use case::{BankProgram, CaseSpec, DensityStep, GaussMarkov, NavigationErrors};
 pub use chunk::GROUPS_PER_CHUNK;
-pub use config::{RunConfig, RunConfigError, G0_M_S2};
+pub use config::{RunConfig, TargetPlane, G0_M_S2};
 pub use diagnostics::{CaseDiagnostics, FailureSignature};
 pub use record::{RowSink, SinkHandle, Trajectory, TrajectoryRow, STREAM_ROWS};
 pub use summary::{LaneStatus, Outcome, Summary};

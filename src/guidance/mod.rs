@@ -7,11 +7,13 @@
 //! vectors) and may use the [`common`] estimator and lateral logic. `src/engine/` names no law.
 
 pub mod common;
+pub mod derived;
 pub mod fnpag;
 pub mod law;
 pub mod predguid;
 pub mod predictor;
 pub mod registry;
+pub mod similarity;
 
 pub use law::{
     BankCommand, GuidanceLaw, LaneGuidance, LaneStart, LawCounters, Nav, Request, Telemetry, Via,

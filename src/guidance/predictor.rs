@@ -63,7 +63,8 @@ pub struct Adaptive {
 #[serde(deny_unknown_fields)]
 pub struct PredictorTable {
     pub step_s: f64,
-    pub max_time_s: f64,
+    /// A prediction still inside after this counts as capture, s ("auto": the law's rule).
+    pub max_time_s: crate::guidance::derived::Auto,
     pub actuator_step_s: f64,
     /// A prediction descending through this altitude ends as a crash (0: the surface), km.
     pub floor_altitude_km: f64,
@@ -135,15 +136,19 @@ impl PredictorTable {
     }
 
     /// The settings, the fixed step's tiers placed on the nominal `atmosphere` (None: no
-    /// tiers, `step_s` everywhere).
-    pub fn settings(&self, atmosphere: Option<&AtmosphereModel>) -> PredictorSettings {
+    /// tiers, `step_s` everywhere), the horizon `max_time_s` resolved.
+    pub fn settings(
+        &self,
+        atmosphere: Option<&AtmosphereModel>,
+        max_time_s: f64,
+    ) -> PredictorSettings {
         let tiers = match atmosphere {
             Some(a) if self.tolerance_km_s == 0.0 => StepTiers::new(self, a),
             _ => StepTiers::NONE,
         };
         PredictorSettings {
             step_s: self.step_s,
-            max_time_s: self.max_time_s,
+            max_time_s,
             actuator_step_s: self.actuator_step_s,
             floor_altitude_km: self.floor_altitude_km,
             adaptive: (self.tolerance_km_s > 0.0).then_some(Adaptive {

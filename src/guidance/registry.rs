@@ -1,7 +1,9 @@
 //! The closed-loop laws a scenario can name in `guidance.mode`. Adding a law is one folder
 //! `src/guidance/<law>/`, one data file `data/guidance/<law>.toml` and one line in [`LAWS`].
 
+use super::derived::Derived;
 use super::law::GuidanceLaw;
+use super::similarity::DeriveInputs;
 use crate::scenario::{Scenario, ScenarioError};
 use aerocap_kernels::AtmosphereModel;
 use std::sync::Arc;
@@ -15,10 +17,34 @@ pub struct LawContext<'a> {
     /// This law flies the run: the conditions that tie its constants to the rest of the
     /// scenario (periods vs `sim.step_s`) apply. Every key's own range applies always.
     pub active: bool,
+    /// The values setup derived for the law's "auto" keys (None while only checking).
+    pub derived: Option<&'a Derived>,
 }
 
 /// A law's constructor: parse and check its table, build the run-time law.
 pub type BuildLaw = fn(&toml::Table, &LawContext) -> Result<Arc<dyn GuidanceLaw>, ScenarioError>;
+
+/// A law's rules for its "auto" keys: the values from the scenario flown and the thesis
+/// reference (`super::similarity`).
+pub type DeriveLaw = fn(&DeriveInputs) -> Derived;
+
+/// Which side of the bank range a plan bank keeps in reserve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReserveSide {
+    /// Lift-down authority: the plan's last bank stays short of the lift-down limit.
+    LiftDown,
+    /// Lift-up authority.
+    LiftUp,
+}
+
+/// A plan bank that setup finds by flying the nominal case (`crate::setup`): the key, the
+/// side whose authority it keeps in reserve, and the range it is searched over.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReserveSpec {
+    pub key: &'static str,
+    pub side: ReserveSide,
+    pub range_deg: (f64, f64),
+}
 
 /// One registered law.
 pub struct LawEntry {
@@ -28,6 +54,10 @@ pub struct LawEntry {
     pub defaults_toml: &'static str,
     /// Parse and check the law's table (every key, used or not), then build the law.
     pub build: BuildLaw,
+    /// The rules of the keys written "auto" that need no flight.
+    pub derive: DeriveLaw,
+    /// The plan bank setup searches for, when its key is "auto".
+    pub reserve: Option<ReserveSpec>,
 }
 
 /// Every closed-loop law, one line each.

@@ -344,7 +344,7 @@ pub fn run_campaign(
             "no cases in this shard (--cases must exceed the shard index)".into(),
         ));
     }
-    let cfg = Arc::new(RunConfig::from_scenario(s)?);
+    let cfg = Arc::new(crate::setup::run_config(s)?);
     let (lock, mut manifest, temps) = open_dir(s, &identity, o)?;
     let mut report = CampaignReport {
         dir: o.out.clone(),

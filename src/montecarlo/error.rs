@@ -35,8 +35,8 @@ impl From<crate::output::OutputError> for CampaignError {
     }
 }
 
-impl From<crate::engine::RunConfigError> for CampaignError {
-    fn from(e: crate::engine::RunConfigError) -> Self {
+impl From<crate::setup::SetupError> for CampaignError {
+    fn from(e: crate::setup::SetupError) -> Self {
         CampaignError::Input(e.to_string())
     }
 }

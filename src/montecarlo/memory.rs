@@ -106,7 +106,7 @@ impl MemoryCampaign {
             s.target.apoapsis_tolerance_km,
         );
         Ok(MemoryCampaign {
-            cfg: Arc::new(RunConfig::from_scenario(s)?),
+            cfg: Arc::new(crate::setup::run_config(s)?),
             publisher: Publisher::in_memory(metadata, n, Box::new(move |j| shard.id(j)), target),
             source,
             shard,

@@ -445,7 +445,7 @@ fn row_configs(
         let k = match keys.get(&key) {
             Some(&k) => k,
             None => {
-                let cfg = RunConfig::from_scenario(&s)
+                let cfg = crate::setup::run_config(&s)
                     .map_err(|e| CampaignError::Input(format!("case table row {r}: {e}")))?;
                 configs.push(Arc::new(cfg));
                 keys.insert(key, configs.len() as u32 - 1);

@@ -326,6 +326,7 @@ fn validate_law_tables(s: &Scenario) -> Result<(), ScenarioError> {
             scenario: s,
             atmosphere: None,
             active: s.guidance.mode == *name,
+            derived: None,
         };
         (law.build)(table, &ctx)?;
     }

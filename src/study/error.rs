@@ -37,8 +37,8 @@ impl From<crate::output::OutputError> for StudyError {
     }
 }
 
-impl From<crate::engine::RunConfigError> for StudyError {
-    fn from(e: crate::engine::RunConfigError) -> Self {
+impl From<crate::setup::SetupError> for StudyError {
+    fn from(e: crate::setup::SetupError) -> Self {
         StudyError::Scenario(e.to_string())
     }
 }

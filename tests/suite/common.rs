@@ -17,7 +17,7 @@ pub fn run(s: &Scenario, record: bool) -> CaseOutput {
 }
 
 pub fn config(s: &Scenario) -> RunConfig {
-    RunConfig::from_scenario(s).expect("run config")
+    aerocap::setup::run_config(s).expect("run config")
 }
 
 pub fn rel(a: f64, b: f64) -> f64 {

@@ -248,7 +248,7 @@ fn validation_profile_weights_are_normal_within_the_envelope() {
 fn cli_profile_dispersion_without_an_envelope_is_rejected() {
     // Mars's COSPAR model has no envelope: the run config names the key and says why.
     let s = scenario(&["dispersions.density_profile_sigma=0.2"]);
-    let e = aerocap::engine::RunConfig::from_scenario(&s)
+    let e = aerocap::setup::run_config(&s)
         .unwrap_err()
         .to_string();
     assert!(

@@ -2,6 +2,14 @@
 //! sensed aerodynamic acceleration, the measured density (with the nominal ballistic
 //! coefficient) over the nominal model density gives the density factor; the lift over drag
 //! components give L/D. Both pass through first-order filters x += k (measurement - x).
+//!
+//! The density factor a prediction flies is a forecast, not the factor measured now: the
+//! atmosphere's density perturbation decorrelates over a path length L (its Gauss-Markov
+//! model), so over the rest of the pass (path S) it relaxes from the value measured now
+//! towards the pass's long-run factor (the path-weighted mean of every measurement so far).
+//! For a first-order process the expected mean over S of a deviation d0 is
+//! d0 (1 - e^-x) / x, x = S / L: the forecast is that mean. Without a correlation length
+//! (no perturbation model) it is the factor measured now.
 
 use crate::engine::G0_M_S2;
 use crate::guidance::law::Nav;
@@ -56,6 +64,9 @@ pub struct EstimatorGains {
     pub min_g_load: f64,
     pub density_gain: f64,
     pub lift_to_drag_gain: f64,
+    /// Correlation length of the density perturbation the forecast assumes, km (0: none, the
+    /// forecast is the factor measured now).
+    pub density_correlation_length_km: f64,
 }
 
 /// The running estimates of one lane.
@@ -64,6 +75,14 @@ pub struct Estimator {
     pub density_bias: f64,
     pub lift_to_drag: f64,
     pub nominal_beta_kg_m2: f64,
+    /// Path-weighted sum of the measured factors and the path they cover, km.
+    measured_sum: f64,
+    measured_path_km: f64,
+    /// Time of the last measurement, s.
+    last_t_s: Option<f64>,
+    /// The rest of the pass as the last exiting prediction flew it, km of path.
+    remaining_path_km: f64,
+    correlation_length_km: f64,
 }
 
 impl Estimator {
@@ -72,6 +91,41 @@ impl Estimator {
             density_bias: 1.0,
             lift_to_drag: nominal_lift_to_drag,
             nominal_beta_kg_m2,
+            measured_sum: 0.0,
+            measured_path_km: 0.0,
+            last_t_s: None,
+            remaining_path_km: f64::INFINITY,
+            correlation_length_km: 0.0,
+        }
+    }
+
+    /// The long-run density factor: the path-weighted mean of the measurements so far (the
+    /// filtered factor before the first).
+    pub fn long_run_density_factor(&self) -> f64 {
+        if self.measured_path_km > 0.0 {
+            self.measured_sum / self.measured_path_km
+        } else {
+            self.density_bias
+        }
+    }
+
+    /// The density factor the rest of the pass is forecast to fly (see the module doc).
+    pub fn forecast_density_factor(&self) -> f64 {
+        let l = self.correlation_length_km;
+        if l <= 0.0 || !self.remaining_path_km.is_finite() {
+            return self.density_bias;
+        }
+        let x = self.remaining_path_km / l;
+        let keep = if x < 1e-9 { 1.0 } else { (1.0 - (-x).exp()) / x };
+        let slow = self.long_run_density_factor();
+        slow + (self.density_bias - slow) * keep
+    }
+
+    /// A prediction that exited after `duration_s` from speed `speed_rel_km_s`: the rest of
+    /// the pass for the next forecasts.
+    pub fn note_remaining(&mut self, duration_s: f64, speed_rel_km_s: f64) {
+        if duration_s.is_finite() && duration_s > 0.0 {
+            self.remaining_path_km = duration_s * speed_rel_km_s;
         }
     }
 
@@ -85,12 +139,18 @@ impl Estimator {
                 nav.v_rel.length(),
             );
             if nav.model_density_kg_m3 > 0.0 {
-                self.density_bias = filter(
-                    self.density_bias,
-                    rho / nav.model_density_kg_m3,
-                    k.density_gain,
-                );
+                let ratio = rho / nav.model_density_kg_m3;
+                self.density_bias = filter(self.density_bias, ratio, k.density_gain);
+                let ds = self
+                    .last_t_s
+                    .map_or(0.0, |t0| (nav.t_s - t0) * nav.v_rel.length());
+                if ratio.is_finite() && ds > 0.0 {
+                    self.measured_sum += ratio * ds;
+                    self.measured_path_km += ds;
+                }
+                self.last_t_s = Some(nav.t_s);
             }
+            self.correlation_length_km = k.density_correlation_length_km;
             self.lift_to_drag = filter(
                 self.lift_to_drag,
                 sensed.lift_km_s2 / sensed.drag_km_s2,
@@ -104,7 +164,7 @@ impl Estimator {
     /// nominal ballistic coefficient.
     pub fn model(&self) -> VehicleModel {
         VehicleModel {
-            density_scale: self.density_bias,
+            density_scale: self.forecast_density_factor(),
             lift_to_drag: self.lift_to_drag,
             ballistic_coefficient_kg_m2: self.nominal_beta_kg_m2,
         }

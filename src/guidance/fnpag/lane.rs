@@ -176,9 +176,9 @@ impl FnpagLane {
             pass_end_s: f64::INFINITY,
             switch_slope: None,
             switch_probe_s: None,
-            sigma_d_rad: p.sigma_d_for_rad(start.nominal_lift_to_drag),
-            cos_d: p.sigma_d_for_rad(start.nominal_lift_to_drag).cos(),
-            bank_d_rad: p.sigma_d_for_rad(start.nominal_lift_to_drag).cos().acos(),
+            sigma_d_rad: p.sigma_d_rad,
+            cos_d: p.sigma_d_rad.cos(),
+            bank_d_rad: p.sigma_d_rad.cos().acos(),
             bank_slope: None,
             bank_probe: None,
             switch_clip_step: None,
@@ -526,6 +526,9 @@ impl LaneGuidance for FnpagLane {
             return self.start_cycle(nav);
         }
         self.predicted_apoapsis_km = pred.apoapsis_altitude_km;
+        if pred.end == PredictedEnd::Exited {
+            self.est.note_remaining(pred.duration_s, nav.v_rel.length());
+        }
         if std::mem::take(&mut self.first_of_cycle) {
             self.predictive_lateral(nav, pred);
         }

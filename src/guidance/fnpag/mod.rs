@@ -7,6 +7,7 @@
 //!
 //! Frames and units as in the engine; banks in radians inside, signed.
 
+mod derive;
 mod lane;
 mod params;
 pub mod solve;
@@ -16,7 +17,7 @@ pub use params::{FnpagParams, LateralMode, RULES};
 
 use super::law::{GuidanceLaw, LaneGuidance, LaneStart};
 use super::predictor::PredictorSettings;
-use super::registry::{LawContext, LawEntry};
+use super::registry::{LawContext, LawEntry, ReserveSide, ReserveSpec};
 use crate::scenario::ScenarioError;
 use std::sync::Arc;
 
@@ -25,6 +26,12 @@ pub const LAW: LawEntry = LawEntry {
     name: "fnpag",
     defaults_toml: include_str!("../../../data/guidance/fnpag.toml"),
     build,
+    derive: derive::derive,
+    reserve: Some(ReserveSpec {
+        key: "sigma_d_deg",
+        side: ReserveSide::LiftDown,
+        range_deg: (90.0, 180.0),
+    }),
 };
 
 fn build(table: &toml::Table, ctx: &LawContext) -> Result<Arc<dyn GuidanceLaw>, ScenarioError> {

@@ -2,6 +2,7 @@
 //! data/guidance/fnpag.toml), checked key by key, converted to radians and step counts.
 
 use crate::guidance::common::EstimatorGains;
+use crate::guidance::derived::{resolve, Auto};
 use crate::guidance::predictor::{PredictorSettings, PredictorTable};
 use crate::guidance::registry::LawContext;
 use crate::scenario::rules::{check_multiple, check_table, Rule};
@@ -13,6 +14,20 @@ use serde::Deserialize;
 pub enum LateralMode {
     Corridor,
     Predictive,
+}
+
+/// The values of the keys written "auto" for the thesis vehicle's thesis-band case (what a
+/// scenario only checked, not flown, carries; data/guidance/fnpag.toml).
+pub mod reference {
+    /// The phase-2 plan bank that flies the thesis vehicle (L/D 1.5) under the default
+    /// dispersions (data file), deg.
+    pub const SIGMA_D_DEG: f64 = 100.0;
+    /// The first implementation's 2 km against the thesis's +-50 km band (data file).
+    pub const MISS_TOLERANCE_KM: f64 = 2.0;
+    /// Thesis 4.2 / 4.5.
+    pub const LATERAL_MARGIN: f64 = 0.1;
+    /// Prediction horizon for the thesis vehicle's skims (data file), s.
+    pub const PREDICTOR_MAX_TIME_S: f64 = 3000.0;
 }
 
 /// The table as written (user units).
@@ -27,13 +42,13 @@ struct Table {
     guidance_min_g_load: f64,
     density_filter_gain: f64,
     lift_to_drag_filter_gain: f64,
+    density_correlation_length_km: Auto,
     sigma0_deg: f64,
-    sigma_d_deg: f64,
-    sigma_d_reference_lift_to_drag: f64,
+    sigma_d_deg: Auto,
     targeting_mode: u32,
     switch_bracket_fraction: [f64; 2],
     switch_time_tolerance_s: f64,
-    miss_tolerance_km: f64,
+    miss_tolerance_km: Auto,
     relative_miss_tolerance: f64,
     max_predictions_per_cycle: u32,
     mode2_probe_km: f64,
@@ -41,7 +56,7 @@ struct Table {
     bank_min_deg: f64,
     bank_max_deg: f64,
     lateral_mode: LateralMode,
-    lateral_margin: f64,
+    lateral_margin: Auto,
     lateral_inclination_tolerance_deg: f64,
     predictive_lateral_period_s: f64,
     predictor: PredictorTable,
@@ -62,14 +77,9 @@ pub const RULES: &[Rule] = &[
     Rule::closed("guidance_min_g_load", 0.0, 100.0, "g"),
     Rule::closed("density_filter_gain", 0.0, 1.0, ""),
     Rule::closed("lift_to_drag_filter_gain", 0.0, 1.0, ""),
+    Rule::non_negative("density_correlation_length_km", "km").because("0 = no forecast"),
     Rule::closed("sigma0_deg", 0.0, 180.0, "deg"),
     Rule::closed("sigma_d_deg", 0.0, 180.0, "deg"),
-    Rule::closed(
-        "sigma_d_reference_lift_to_drag",
-        0.0,
-        10.0,
-        "(0 = use sigma_d_deg as is)",
-    ),
     Rule::closed("targeting_mode", 1.0, 2.0, "(1 or 2)"),
     Rule::closed("switch_bracket_fraction", 0.0, 1.0, "of the predicted pass"),
     Rule::positive("switch_time_tolerance_s", "s"),
@@ -106,8 +116,8 @@ pub struct FnpagParams {
     pub estimator: EstimatorGains,
     pub guidance_min_g_load: f64,
     pub sigma0_rad: f64,
+    /// Phase 1's second bank (the plan; phase 2 re-solves it), rad.
     pub sigma_d_rad: f64,
-    pub sigma_d_reference_lift_to_drag: f64,
     pub minimum_dv: bool,
     pub switch_bracket_fraction: [f64; 2],
     pub switch_time_tolerance_s: f64,
@@ -141,6 +151,7 @@ impl FnpagParams {
             scenario: s,
             atmosphere: None,
             active: true,
+            derived: None,
         };
         Self::from_table(&table, &ctx)
     }
@@ -152,6 +163,7 @@ impl FnpagParams {
         let g: Table = from_table(PREFIX, table.clone())?;
         let s = ctx.scenario;
         let f = |k: &str| format!("{PREFIX}.{k}");
+        let d = ctx.derived;
         g.predictor
             .check_floor(PREFIX, s.atmosphere.interface_altitude_km)?;
         if g.bank_max_deg < g.bank_min_deg {
@@ -193,15 +205,25 @@ impl FnpagParams {
                 min_g_load: g.estimation_min_g_load,
                 density_gain: g.density_filter_gain,
                 lift_to_drag_gain: g.lift_to_drag_filter_gain,
+                density_correlation_length_km: resolve(
+                    g.density_correlation_length_km,
+                    "density_correlation_length_km",
+                    d,
+                    0.0,
+                ),
             },
             guidance_min_g_load: g.guidance_min_g_load,
             sigma0_rad: g.sigma0_deg.to_radians(),
-            sigma_d_rad: g.sigma_d_deg.to_radians(),
-            sigma_d_reference_lift_to_drag: g.sigma_d_reference_lift_to_drag,
+            sigma_d_rad: resolve(g.sigma_d_deg, "sigma_d_deg", d, reference::SIGMA_D_DEG).to_radians(),
             minimum_dv: g.targeting_mode == 2,
             switch_bracket_fraction: g.switch_bracket_fraction,
             switch_time_tolerance_s: g.switch_time_tolerance_s,
-            miss_tolerance_km: g.miss_tolerance_km,
+            miss_tolerance_km: resolve(
+                g.miss_tolerance_km,
+                "miss_tolerance_km",
+                d,
+                reference::MISS_TOLERANCE_KM,
+            ),
             relative_miss_tolerance: g.relative_miss_tolerance,
             max_predictions_per_cycle: g.max_predictions_per_cycle,
             mode2_probe_km: g.mode2_probe_km,
@@ -209,10 +231,13 @@ impl FnpagParams {
             bank_min_rad: g.bank_min_deg.to_radians(),
             bank_max_rad: g.bank_max_deg.to_radians(),
             lateral_mode: g.lateral_mode,
-            lateral_margin: g.lateral_margin,
+            lateral_margin: resolve(g.lateral_margin, "lateral_margin", d, reference::LATERAL_MARGIN),
             lateral_inclination_tolerance_rad: g.lateral_inclination_tolerance_deg.to_radians(),
             predictive_lateral_period_s: g.predictive_lateral_period_s,
-            predictor: g.predictor.settings(ctx.atmosphere),
+            predictor: g.predictor.settings(
+                ctx.atmosphere,
+                resolve(g.predictor.max_time_s, "predictor.max_time_s", d, reference::PREDICTOR_MAX_TIME_S),
+            ),
             target_apoapsis_altitude_km: s.target.apoapsis_altitude_km,
             target_periapsis_altitude_km: s.target.periapsis_altitude_km,
             mu_km3_s2: s.planet.mu_km3_s2,
@@ -222,18 +247,4 @@ impl FnpagParams {
     }
 }
 
-impl FnpagParams {
-    /// The phase-2 bank of a vehicle of nominal L/D `lift_to_drag`: the one that gives the
-    /// vertical lift-down fraction of the reference vehicle, L/D cos(sigma_d) =
-    /// L/D_ref cos(sigma_d_ref) (clamped to full lift down), or `sigma_d` as is when no
-    /// reference is set.
-    pub fn sigma_d_for_rad(&self, lift_to_drag: f64) -> f64 {
-        let r = self.sigma_d_reference_lift_to_drag;
-        if r <= 0.0 || lift_to_drag <= 0.0 {
-            return self.sigma_d_rad;
-        }
-        (self.sigma_d_rad.cos() * r / lift_to_drag)
-            .clamp(-1.0, 1.0)
-            .acos()
-    }
-}
+

@@ -9,7 +9,7 @@ use crate::guidance::common::Estimator;
 use crate::guidance::law::{
     BankCommand, LaneGuidance, LaneStart, LawCounters, Nav, Request, Telemetry, Via,
 };
-use crate::guidance::predictor::{BankProfile, Prediction, PredictionRequest};
+use crate::guidance::predictor::{BankProfile, PredictedEnd, Prediction, PredictionRequest};
 use glam::DVec3;
 use std::sync::Arc;
 
@@ -268,7 +268,15 @@ impl LaneGuidance for PredGuidLane {
             return Request::Done; // no new command this pass (figure 3.2)
         }
         if self.phase == Phase::Entry {
-            self.phase = Phase::EnergyManagement;
+            if self.p.cruise {
+                self.phase = Phase::EnergyManagement;
+            } else {
+                // No cruise (the vehicle cannot hold one): targeting from the first command,
+                // starting from the bank flown.
+                self.phase = Phase::Targeting;
+                self.phase_change_time_s = Some(nav.t_s);
+                self.last_cos = self.desired_bank_rad.cos();
+            }
         }
         self.commanding = true;
         if self.phase == Phase::EnergyManagement {
@@ -294,6 +302,9 @@ impl LaneGuidance for PredGuidLane {
     fn on_prediction(&mut self, nav: &Nav, pred: &Prediction) -> Request {
         let apoapsis_km = pred.apoapsis_altitude_km;
         self.predicted_apoapsis_km = apoapsis_km;
+        if pred.end == PredictedEnd::Exited {
+            self.est.note_remaining(pred.duration_s, nav.v_rel.length());
+        }
         match std::mem::replace(&mut self.pending, Pending::None) {
             Pending::ReversalWay => {
                 // The probe is a phase check of this pass with the reversal through lift

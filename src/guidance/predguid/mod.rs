@@ -11,6 +11,7 @@
 //! (positive = lift to the right of the relative velocity).
 
 mod corrector;
+mod derive;
 mod energy;
 mod lane;
 mod params;
@@ -21,7 +22,7 @@ pub use params::{PredGuidParams, RULES};
 
 use super::law::{GuidanceLaw, LaneGuidance, LaneStart};
 use super::predictor::PredictorSettings;
-use super::registry::{LawContext, LawEntry};
+use super::registry::{LawContext, LawEntry, ReserveSide, ReserveSpec};
 use crate::scenario::ScenarioError;
 use std::sync::Arc;
 
@@ -30,6 +31,12 @@ pub const LAW: LawEntry = LawEntry {
     name: "predguid",
     defaults_toml: include_str!("../../../data/guidance/predguid.toml"),
     build,
+    derive: derive::derive,
+    reserve: Some(ReserveSpec {
+        key: "phase_check_bank_deg",
+        side: ReserveSide::LiftUp,
+        range_deg: (30.0, 90.0),
+    }),
 };
 
 fn build(table: &toml::Table, ctx: &LawContext) -> Result<Arc<dyn GuidanceLaw>, ScenarioError> {

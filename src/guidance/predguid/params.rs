@@ -2,12 +2,46 @@
 //! data/guidance/predguid.toml), checked key by key, converted to radians and step counts.
 
 use crate::guidance::common::EstimatorGains;
+use crate::guidance::derived::{resolve, Auto};
 use crate::guidance::law::lcm;
 use crate::guidance::predictor::{PredictorSettings, PredictorTable};
 use crate::guidance::registry::LawContext;
 use crate::scenario::rules::{check_multiple, check_table, Rule};
 use crate::scenario::{from_table, Scenario, ScenarioError};
 use serde::Deserialize;
+
+/// Whether energy management cruises before the phase check (`energy_management`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EnergyManagement {
+    /// Derived at setup (`super::derive`): cruise when the vehicle can hold its cruise
+    /// altitude at the entry speed.
+    Auto,
+    /// Fuhry's constant-altitude cruise, then the phase check (thesis 3.3.6-3.3.7).
+    Cruise,
+    /// No cruise: targeting from the first command.
+    None,
+}
+
+/// The thesis vehicle's values of the keys written "auto" (the rules' anchors, and what a
+/// scenario that is only checked, not flown, carries): data/guidance/predguid.toml.
+pub mod thesis {
+    /// Thesis 3.3 (Fuhry 1988): constant-altitude cruise, km.
+    pub const CRUISE_ALTITUDE_KM: f64 = 34.0;
+    /// This project's altitude loop for the thesis vehicle (data file), rad/s.
+    pub const NATURAL_FREQUENCY_RAD_S: f64 = 0.04;
+    pub const MAX_ALTITUDE_ERROR_KM: f64 = 20.0;
+    /// The lift-up check bank that reproduces the thesis's timeline (data file), deg.
+    pub const PHASE_CHECK_BANK_DEG: f64 = 30.0;
+    /// Thesis 4.2 / 4.5.
+    pub const LATERAL_MARGIN: f64 = 0.1;
+    /// 7 km at 3.5 km/s against the thesis's +-50 km band (data file), km per km/s.
+    pub const MISS_TOLERANCE_KM_PER_KM_S: f64 = 2.0;
+    /// The thesis's target band (section 4.4), km.
+    pub const PHASE_CHECK_TOLERANCE_KM: f64 = 50.0;
+    /// Prediction horizon for the thesis vehicle's ~650 s pass (data file), s.
+    pub const PREDICTOR_MAX_TIME_S: f64 = 1500.0;
+}
 
 /// The table as written (user units).
 #[derive(Debug, Clone, Deserialize)]
@@ -23,20 +57,22 @@ struct Table {
     guidance_min_g_load: f64,
     density_filter_gain: f64,
     lift_to_drag_filter_gain: f64,
-    cruise_altitude_km: f64,
-    energy_natural_frequency_rad_s: f64,
+    density_correlation_length_km: Auto,
+    energy_management: EnergyManagement,
+    cruise_altitude_km: Auto,
+    energy_natural_frequency_rad_s: Auto,
     energy_damping_ratio: f64,
-    energy_max_altitude_error_km: f64,
-    phase_check_bank_deg: f64,
-    phase_check_tolerance_km: f64,
+    energy_max_altitude_error_km: Auto,
+    phase_check_bank_deg: Auto,
+    phase_check_tolerance_km: Auto,
     phase_check_lookahead_periods: f64,
-    miss_tolerance_km_per_km_s: f64,
+    miss_tolerance_km_per_km_s: Auto,
     bank_tolerance_deg: f64,
     max_corrector_iterations: u32,
     smart_guess_step_deg: f64,
     capture_march_cos_step: f64,
     predictor: PredictorTable,
-    lateral_margin: f64,
+    lateral_margin: Auto,
 }
 
 /// One range per key (cross-field conditions in [`PredGuidParams::from_table`]).
@@ -51,6 +87,7 @@ pub const RULES: &[Rule] = &[
     Rule::closed("guidance_min_g_load", 0.0, 100.0, "g"),
     Rule::closed("density_filter_gain", 0.0, 1.0, ""),
     Rule::closed("lift_to_drag_filter_gain", 0.0, 1.0, ""),
+    Rule::non_negative("density_correlation_length_km", "km").because("0 = no forecast"),
     Rule::positive("cruise_altitude_km", "km"),
     Rule::positive("energy_natural_frequency_rad_s", "rad/s"),
     Rule::positive("energy_damping_ratio", ""),
@@ -84,6 +121,8 @@ pub struct PredGuidParams {
     pub bank_max_rad: f64,
     pub estimator: EstimatorGains,
     pub guidance_min_g_load: f64,
+    /// Energy management cruises (else targeting starts at the first command).
+    pub cruise: bool,
     pub cruise_altitude_km: f64,
     pub energy_natural_frequency_rad_s: f64,
     pub energy_damping_ratio: f64,
@@ -108,7 +147,8 @@ pub struct PredGuidParams {
 const PREFIX: &str = "guidance.predguid";
 
 impl PredGuidParams {
-    /// From a validated scenario's `[guidance.predguid]` (tests, benches, studies).
+    /// From a validated scenario's `[guidance.predguid]`, its "auto" keys at the thesis
+    /// vehicle's values (component tests and benches; a run derives them in setup).
     pub fn from_scenario(s: &Scenario) -> Result<Self, ScenarioError> {
         let table = s
             .guidance
@@ -119,6 +159,7 @@ impl PredGuidParams {
             scenario: s,
             atmosphere: None,
             active: true,
+            derived: None,
         };
         Self::from_table(&table, &ctx)
     }
@@ -130,6 +171,26 @@ impl PredGuidParams {
         let g: Table = from_table(PREFIX, table.clone())?;
         let s = ctx.scenario;
         let f = |k: &str| format!("{PREFIX}.{k}");
+        let d = ctx.derived;
+        let cruise_altitude_km = resolve(
+            g.cruise_altitude_km,
+            "cruise_altitude_km",
+            d,
+            thesis::CRUISE_ALTITUDE_KM,
+        );
+        let cruise = match g.energy_management {
+            EnergyManagement::Cruise => true,
+            EnergyManagement::None => false,
+            EnergyManagement::Auto => d
+                .and_then(|d| d.get("energy_management"))
+                .is_none_or(|x| x > 0.0),
+        };
+        let phase_check_bank_deg = resolve(
+            g.phase_check_bank_deg,
+            "phase_check_bank_deg",
+            d,
+            thesis::PHASE_CHECK_BANK_DEG,
+        );
         g.predictor
             .check_floor(PREFIX, s.atmosphere.interface_altitude_km)?;
         if g.bank_max_deg < g.bank_min_deg {
@@ -139,10 +200,10 @@ impl PredGuidParams {
                 &format!("[{}, 180] deg (>= {PREFIX}.bank_min_deg)", g.bank_min_deg),
             ));
         }
-        if g.cruise_altitude_km >= s.atmosphere.interface_altitude_km {
+        if cruise_altitude_km >= s.atmosphere.interface_altitude_km {
             return Err(ScenarioError::range(
                 &f("cruise_altitude_km"),
-                g.cruise_altitude_km,
+                cruise_altitude_km,
                 &format!(
                     "(0, {}) km (below atmosphere.interface_altitude_km)",
                     s.atmosphere.interface_altitude_km
@@ -177,22 +238,52 @@ impl PredGuidParams {
                 min_g_load: g.estimation_min_g_load,
                 density_gain: g.density_filter_gain,
                 lift_to_drag_gain: g.lift_to_drag_filter_gain,
+                density_correlation_length_km: resolve(
+                    g.density_correlation_length_km,
+                    "density_correlation_length_km",
+                    d,
+                    0.0,
+                ),
             },
             guidance_min_g_load: g.guidance_min_g_load,
-            cruise_altitude_km: g.cruise_altitude_km,
-            energy_natural_frequency_rad_s: g.energy_natural_frequency_rad_s,
+            cruise,
+            cruise_altitude_km,
+            energy_natural_frequency_rad_s: resolve(
+                g.energy_natural_frequency_rad_s,
+                "energy_natural_frequency_rad_s",
+                d,
+                thesis::NATURAL_FREQUENCY_RAD_S,
+            ),
             energy_damping_ratio: g.energy_damping_ratio,
-            energy_max_altitude_error_km: g.energy_max_altitude_error_km,
-            phase_check_bank_rad: g.phase_check_bank_deg.to_radians(),
-            phase_check_tolerance_km: g.phase_check_tolerance_km,
+            energy_max_altitude_error_km: resolve(
+                g.energy_max_altitude_error_km,
+                "energy_max_altitude_error_km",
+                d,
+                thesis::MAX_ALTITUDE_ERROR_KM,
+            ),
+            phase_check_bank_rad: phase_check_bank_deg.to_radians(),
+            phase_check_tolerance_km: resolve(
+                g.phase_check_tolerance_km,
+                "phase_check_tolerance_km",
+                d,
+                thesis::PHASE_CHECK_TOLERANCE_KM,
+            ),
             phase_check_lookahead_periods: g.phase_check_lookahead_periods,
-            miss_tolerance_km_per_km_s: g.miss_tolerance_km_per_km_s,
+            miss_tolerance_km_per_km_s: resolve(
+                g.miss_tolerance_km_per_km_s,
+                "miss_tolerance_km_per_km_s",
+                d,
+                thesis::MISS_TOLERANCE_KM_PER_KM_S,
+            ),
             bank_tolerance_rad: g.bank_tolerance_deg.to_radians(),
             max_corrector_iterations: g.max_corrector_iterations,
             smart_guess_step_rad: g.smart_guess_step_deg.to_radians(),
             capture_march_cos_step: g.capture_march_cos_step,
-            predictor: g.predictor.settings(ctx.atmosphere),
-            lateral_margin: g.lateral_margin,
+            predictor: g.predictor.settings(
+                ctx.atmosphere,
+                resolve(g.predictor.max_time_s, "predictor.max_time_s", d, thesis::PREDICTOR_MAX_TIME_S),
+            ),
+            lateral_margin: resolve(g.lateral_margin, "lateral_margin", d, thesis::LATERAL_MARGIN),
             actuator_limited: s.vehicle.max_bank_rate_deg_s > 0.0
                 || s.vehicle.max_bank_accel_deg_s2 > 0.0,
             target_apoapsis_altitude_km: s.target.apoapsis_altitude_km,

@@ -1,0 +1,34 @@
+//! FNPAG's "auto" keys that need no flight (the plan bank sigma_d is searched by setup on
+//! the nominal flight: `LAW.reserve`).
+
+use super::params::reference;
+use crate::guidance::derived::Derived;
+use crate::guidance::similarity::{density_correlation_length_km, horizon_s, DeriveInputs};
+
+pub fn derive(inp: &DeriveInputs) -> Derived {
+    let (f, r) = (&inp.flown, &inp.reference);
+    let mut d = Derived::new("fnpag");
+    let ld = f.scenario.vehicle.lift_to_drag / r.scenario.vehicle.lift_to_drag;
+    d.insert(
+        "lateral_margin",
+        reference::LATERAL_MARGIN * ld,
+        format!(
+            "the thesis's {} x {ld:.4}, the vehicle's L/D over the thesis vehicle's (lateral speed builds up in proportion to L/D)",
+            reference::LATERAL_MARGIN
+        ),
+    );
+    let band = f.scenario.target.apoapsis_tolerance_km / r.scenario.target.apoapsis_tolerance_km;
+    d.insert(
+        "miss_tolerance_km",
+        reference::MISS_TOLERANCE_KM * band,
+        format!(
+            "{} km x {band:.4}, the target band over the thesis's 50 km",
+            reference::MISS_TOLERANCE_KM
+        ),
+    );
+    let (l, why) = density_correlation_length_km(f.scenario);
+    d.insert("density_correlation_length_km", l, why);
+    let (h, why) = horizon_s(inp, reference::PREDICTOR_MAX_TIME_S);
+    d.insert("predictor.max_time_s", h, why);
+    d
+}

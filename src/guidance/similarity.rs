@@ -1,0 +1,147 @@
+//! What the rules of `"auto"` keys read: facts about the scenario flown and about the thesis
+//! reference vehicle (the thesis's Mars case, for which the laws' constants were tuned),
+//! computed the same way, so that a rule can scale a tuned constant by similarity. Setup
+//! (`crate::setup`) fills both; the laws' `derive` functions only compute.
+
+use crate::scenario::Scenario;
+use aerocap_kernels::{AtmosphereModel, DensityModel};
+
+/// Facts about one scenario's nominal entry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NominalFacts {
+    /// Planet-relative and inertial speed at the entry interface, km/s.
+    pub entry_relative_speed_km_s: f64,
+    pub entry_inertial_speed_km_s: f64,
+    /// Lowest altitude of the nominal entry flown open loop at the law's lift-up bank limit,
+    /// km (None: that flight never climbs back out, the entry is below the corridor).
+    pub pull_up_altitude_km: Option<f64>,
+    /// Time from entry to exit of that flight, s (None: no exit).
+    pub lift_up_pass_s: Option<f64>,
+}
+
+/// One side of a similarity: a scenario, its nominal atmosphere and its facts.
+#[derive(Clone, Copy)]
+pub struct Side<'a> {
+    pub scenario: &'a Scenario,
+    pub atmosphere: &'a AtmosphereModel,
+    pub facts: NominalFacts,
+}
+
+/// What a law's rules read: the scenario flown and the thesis reference.
+#[derive(Clone, Copy)]
+pub struct DeriveInputs<'a> {
+    pub flown: Side<'a>,
+    pub reference: Side<'a>,
+}
+
+/// Altitudes are solved to this, km (rules round their results to it).
+pub const ALTITUDE_RESOLUTION_KM: f64 = 1e-3;
+/// Its inverse, per km (rounding divides by an integer count: exact for whole metres).
+const PER_KM: f64 = 1e3;
+
+impl Side<'_> {
+    /// Local gravity at altitude `h_km`, m/s^2.
+    pub fn gravity_m_s2(&self, h_km: f64) -> f64 {
+        let p = &self.scenario.planet;
+        let r = p.radius_km + h_km;
+        p.mu_km3_s2 / (r * r) * 1e3
+    }
+
+    /// Drag acceleration of the nominal vehicle at altitude `h_km` and the entry's relative
+    /// speed, m/s^2 (D = rho V^2 / (2 beta)).
+    pub fn entry_drag_m_s2(&self, h_km: f64) -> f64 {
+        let v = self.facts.entry_relative_speed_km_s * 1e3;
+        let rho = self.atmosphere.density_scalar_kg_m3(h_km);
+        rho * v * v / (2.0 * self.scenario.vehicle.ballistic_coefficient_kg_m2)
+    }
+
+    /// The fraction of the vehicle's lift (at the entry speed) that holding altitude `h_km`
+    /// takes: (V^2 / r - g) / ((L/D) D). Above 1 the vehicle cannot hold that altitude at that
+    /// speed even at full lift down.
+    pub fn hold_lift_fraction(&self, h_km: f64) -> f64 {
+        let r_m = (self.scenario.planet.radius_km + h_km) * 1e3;
+        let v = self.facts.entry_relative_speed_km_s * 1e3;
+        let excess = v * v / r_m - self.gravity_m_s2(h_km);
+        excess / (self.scenario.vehicle.lift_to_drag * self.entry_drag_m_s2(h_km))
+    }
+
+    /// The nominal model's density scale height at `h_km`, km (central difference over
+    /// +-0.5 km).
+    pub fn scale_height_km(&self, h_km: f64) -> f64 {
+        let d = 0.5;
+        let lo = self.atmosphere.density_scalar_kg_m3((h_km - d).max(0.0));
+        let hi = self.atmosphere.density_scalar_kg_m3(h_km + d);
+        let dh = h_km + d - (h_km - d).max(0.0);
+        dh / (lo / hi).ln()
+    }
+
+    /// The altitude where `hold_lift_fraction` equals `fraction` (it falls as the air
+    /// thickens below), by bisection to [`ALTITUDE_RESOLUTION_KM`], rounded to it; None when
+    /// no altitude below the interface gives it.
+    pub fn altitude_of_hold_fraction(&self, fraction: f64) -> Option<f64> {
+        let top = self.atmosphere.interface_altitude_km() - ALTITUDE_RESOLUTION_KM;
+        let f = |h: f64| self.hold_lift_fraction(h);
+        let (mut lo, mut hi) = (0.0, top);
+        if !(f(lo) <= fraction && f(hi) >= fraction) {
+            return None;
+        }
+        while hi - lo > 0.01 * ALTITUDE_RESOLUTION_KM {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) < fraction {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(round_altitude(0.5 * (lo + hi)))
+    }
+}
+
+/// An altitude rounded to [`ALTITUDE_RESOLUTION_KM`].
+pub fn round_altitude(h_km: f64) -> f64 {
+    (h_km * PER_KM).round() / PER_KM
+}
+
+/// A prediction horizon scaled from the thesis vehicle's: `reference_s` x the ratio of the
+/// two passes flown at full lift up from their nominal entries (the flight's own
+/// `sim.max_time_s` when this one never exits), never beyond `sim.max_time_s`.
+pub fn horizon_s(inp: &DeriveInputs, reference_s: f64) -> (f64, String) {
+    let max = inp.flown.scenario.sim.max_time_s;
+    match (inp.flown.facts.lift_up_pass_s, inp.reference.facts.lift_up_pass_s) {
+        (Some(f), Some(r)) => {
+            let h = (reference_s * f / r).min(max);
+            (
+                h,
+                format!(
+                    "the thesis vehicle's {reference_s} s x {:.4} (this pass at full lift up, {f:.0} s, over the thesis vehicle's, {r:.0} s), at most sim.max_time_s",
+                    f / r
+                ),
+            )
+        }
+        _ => (
+            max,
+            "sim.max_time_s (the nominal entry at full lift up does not exit)".to_string(),
+        ),
+    }
+}
+
+/// The correlation length of the density perturbation the estimator's forecast assumes: the
+/// scenario's model of its atmosphere's variability, the Gauss-Markov set of
+/// `[dispersions]` (0 when it has none).
+pub fn density_correlation_length_km(s: &Scenario) -> (f64, String) {
+    let d = &s.dispersions;
+    if d.density_gm_sigma > 0.0 {
+        (
+            d.density_gm_correlation_length_km,
+            format!(
+                "dispersions.density_gm_correlation_length_km (the atmosphere's perturbation model: sigma {})",
+                d.density_gm_sigma
+            ),
+        )
+    } else {
+        (
+            0.0,
+            "0: dispersions.density_gm_sigma = 0, no perturbation to forecast".to_string(),
+        )
+    }
+}

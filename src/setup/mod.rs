@@ -1,0 +1,124 @@
+//! Setup: turn a validated scenario into what the engine runs. The atmosphere and wind tables
+//! from the catalog ([`catalog`]), the planet, heating, limits and actuator, the per-case
+//! specs ([`case`]), and the closed-loop law built from the registry with its "auto" keys
+//! derived for this vehicle, planet, entry and target ([`derive`]: the laws' similarity rules,
+//! and the plan banks found on the nominal flight, [`reserve`]). The engine imports none of
+//! this.
+
+pub mod case;
+pub mod catalog;
+mod derive;
+mod error;
+pub mod reserve;
+
+pub use case::{bank_program, case_from_scenario};
+pub use error::SetupError;
+
+use crate::engine::{RunConfig, TargetPlane};
+use crate::scenario::{AtmosphereKind, HeatingKind, Scenario};
+use aerocap_kernels::{AtmosphereModel, BankLimits, HeatingModel, Planet};
+use catalog::{cospar_thesis, parse_table_csv, parse_wind_csv, read_table_text};
+
+/// The run configuration of a scenario, its law built with the derived constants.
+pub fn run_config(s: &Scenario) -> Result<RunConfig, SetupError> {
+    let mut cfg = open_loop_config(s)?;
+    if s.guidance.is_closed_loop() {
+        let (law, derived) = derive::law(s, &cfg)?;
+        cfg.guidance = Some(law);
+        cfg.derived = Some(derived);
+    }
+    Ok(cfg)
+}
+
+/// The values derived for the "auto" keys of the law `s` flies (None: open loop), with
+/// their rules: what `aerocap scenario` prints and datasets store (`aerocap.derived`).
+pub fn derived_constants(s: &Scenario) -> Result<Option<crate::guidance::derived::Derived>, SetupError> {
+    Ok(run_config(s)?.derived)
+}
+
+/// The dataset metadata entry of the derived constants (none for open loop).
+pub fn derived_metadata(s: &Scenario) -> Result<Vec<(String, String)>, SetupError> {
+    Ok(derived_constants(s)?
+        .map(|d| vec![("aerocap.derived".to_string(), d.to_json())])
+        .unwrap_or_default())
+}
+
+fn atmosphere(s: &Scenario) -> Result<AtmosphereModel, SetupError> {
+    let iface = s.atmosphere.interface_altitude_km;
+    Ok(match s.atmosphere.model {
+        AtmosphereKind::Cospar => AtmosphereModel::Cospar(cospar_thesis(iface)?),
+        AtmosphereKind::Table => {
+            let path = s.atmosphere.table_file.clone();
+            let text = read_table_text(&path).map_err(|message| SetupError::Table {
+                path: path.clone(),
+                message,
+            })?;
+            AtmosphereModel::Table(
+                parse_table_csv(&text, iface)
+                    .map_err(|message| SetupError::Table { path, message })?,
+            )
+        }
+    })
+}
+
+/// Everything but the closed-loop law.
+pub(crate) fn open_loop_config(s: &Scenario) -> Result<RunConfig, SetupError> {
+    let planet = Planet {
+        radius_km: s.planet.radius_km,
+        mu_km3_s2: s.planet.mu_km3_s2,
+        omega_rad_s: s.planet.rotation_rate_rad_s,
+        j2: s.planet.j2,
+        j3: s.planet.j3,
+        j4: s.planet.j4,
+    };
+    let atmosphere = atmosphere(s)?;
+    let wind_path = &s.atmosphere.wind_table_file;
+    let winds = if wind_path.is_empty() {
+        None
+    } else {
+        let wind_err = |message| SetupError::Wind {
+            path: wind_path.clone(),
+            message,
+        };
+        let text = read_table_text(wind_path).map_err(wind_err)?;
+        Some(parse_wind_csv(&text).map_err(wind_err)?)
+    };
+    let sigma = s.dispersions.density_profile_sigma;
+    if sigma > 0.0 && !atmosphere.has_envelope() {
+        return Err(SetupError::NoEnvelope { sigma });
+    }
+    Ok(RunConfig {
+        guidance: None,
+        derived: None,
+        actuator: BankLimits {
+            max_rate_rad_s: s.vehicle.max_bank_rate_deg_s.to_radians(),
+            max_accel_rad_s2: s.vehicle.max_bank_accel_deg_s2.to_radians(),
+        },
+        planet,
+        atmosphere,
+        atmosphere_enabled: s.atmosphere.enabled,
+        winds,
+        heating: match s.heating.model {
+            HeatingKind::Fuhry => HeatingModel::Fuhry,
+            HeatingKind::SuttonGraves => HeatingModel::SuttonGraves {
+                k_si: s.heating.sutton_graves_k_si,
+            },
+        },
+        step_s: s.sim.step_s,
+        max_time_s: s.sim.max_time_s,
+        stop_at_exit: s.sim.stop_at_exit,
+        lanes_per_group: match s.sim.lanes_per_group as usize {
+            0 => aerocap_kernels::LANES,
+            n => n,
+        },
+        threads: s.sim.threads as usize,
+        target_apoapsis_altitude_km: s.target.apoapsis_altitude_km,
+        target_periapsis_altitude_km: s.target.periapsis_altitude_km,
+        apoapsis_tolerance_km: s.target.apoapsis_tolerance_km,
+        target_plane: TargetPlane::from_target(&s.target),
+        coast: s.sim.coast,
+        max_g_load: s.constraints.max_g_load,
+        max_heat_flux_w_cm2: s.constraints.max_heat_flux_w_cm2,
+        max_heat_load_kj_cm2: s.constraints.max_heat_load_kj_cm2,
+    })
+}

@@ -1,0 +1,395 @@
+//! Plan banks with a reserve. A law that plans the rest of its pass at a bank (FNPAG's
+//! phase-2 bank sigma_d, PredGuid's phase-check bank) and then corrects it can only correct
+//! with the authority that bank leaves: planned at full lift down, a density lower than
+//! estimated after the switch can no longer be absorbed and the apoapsis overshoots (the
+//! failure of every low-L/D reference under the Gauss-Markov density noise); planned near
+//! full lift down on a high-L/D vehicle, the apoapsis moves by tens of thousands of km per
+//! second of switch time and no correction lands in the band (the thesis vehicle's FNPAG at
+//! 150 deg).
+//!
+//! The rule flies the law itself on stress cases, one batch per candidate plan bank: the
+//! nominal case, with the truth density stepped at its phase switch by the forecast error
+//! [`density_uncertainty`] down and up (the density the estimator measured there is not the
+//! density of the rest of the pass), the same again where the dynamic pressure of the exit
+//! leg has halved (with the error still to come there), and each delivery and vehicle
+//! dispersion of `[dispersions]` alone at its 3-sigma (or uniform) extreme on either side
+//! (entry speed and flight-path angle, density bias, L/D and ballistic coefficient, which move
+//! the switch). The plan bank is the one closest to the limit the plan approaches
+//! (`ReserveSpec::side`) for which every stress case still matches the target: candidates are
+//! scanned from the far end of `ReserveSpec::range_deg` in [`SCAN_STEP_DEG`] steps up to the
+//! first that fails, and the plan bank is [`EDGE_BACKOFF_DEG`] back from the last that passed.
+
+use super::case_from_scenario;
+use super::derive::build;
+use super::SetupError;
+use crate::engine::{
+    run_batch, CaseSpec, DensityStep, Outcome, RowSink, RunConfig, SinkHandle, TrajectoryRow,
+};
+use std::sync::{Arc, Mutex};
+use crate::guidance::derived::Derived;
+use crate::guidance::registry::{LawEntry, ReserveSide, ReserveSpec};
+use crate::scenario::{DistributionKind, Scenario};
+use aerocap_kernels::DensityModel;
+
+/// The scan's step, deg.
+pub const SCAN_STEP_DEG: f64 = 5.0;
+/// The plan bank keeps this far back from the last bank of the scan that passed, deg: the
+/// stresses are one dispersion at a time, a Monte Carlo case combines them; near full lift
+/// down the edge can be a cliff (the thesis vehicle's apoapsis jumps by 27,000 km between
+/// 145.9 and 146.0 deg), and with a law's cycles the pass / fail pattern can be striped.
+pub const EDGE_BACKOFF_DEG: f64 = SCAN_STEP_DEG;
+/// Stress levels are taken at this many sigmas (a uniform dispersion at its half-width).
+pub const SIGMAS: f64 = 3.0;
+/// The second density step falls where the exit leg's dynamic pressure has fallen to this
+/// fraction of the switch's.
+pub const LATER_Q_FRACTION: f64 = 0.5;
+
+/// The error of the density the estimator measures at a point of the exit leg as a forecast
+/// of the rest of it (path `leg_path_km` ahead, from altitude `h0_km`), at [`SIGMAS`], in
+/// quadrature:
+/// - the Gauss-Markov perturbation (sigma s, correlation length L): over the leg the density
+///   wanders from the value measured to one a path S further, a difference of sigma
+///   sqrt(2 (1 - e^-x)) s, x = S / L (sqrt(2) s over a long leg). Phase 2 keeps re-solving,
+///   but with the bank it has left: the reserve must hold the whole excursion (the MSL-class
+///   capsule's misses saturate 100-200 s after the switch, the density 10-15 % below its
+///   value there);
+/// - the profile envelope (a drawn weight w ~ N(0, sigma_w)): the largest change of the
+///   profile factor at +-3 sigma_w between `h0_km` and two scale heights above it;
+/// - the accelerometer scale factor (it scales the measured density).
+pub fn density_uncertainty(s: &Scenario, cfg: &RunConfig, leg_path_km: f64, h0_km: f64) -> f64 {
+    let d = &s.dispersions;
+    let gm = if d.density_gm_sigma > 0.0 && d.density_gm_correlation_length_km > 0.0 {
+        let x = leg_path_km / d.density_gm_correlation_length_km;
+        SIGMAS * d.density_gm_sigma * (2.0 * (1.0 - (-x).exp())).max(0.0).sqrt()
+    } else {
+        0.0
+    };
+    let w = SIGMAS * d.density_profile_sigma;
+    let mut profile: f64 = 0.0;
+    if w > 0.0 {
+        let rho = |h: f64| cfg.atmosphere.density_scalar_kg_m3(h);
+        let top = h0_km + 2.0 / (rho(h0_km) / rho(h0_km + 1.0)).ln();
+        for k in 0..=20 {
+            let h = h0_km + (top - h0_km) * k as f64 / 20.0;
+            for sign in [-1.0, 1.0] {
+                let f = cfg.atmosphere.profile_factor(h, sign * w)
+                    / cfg.atmosphere.profile_factor(h0_km, sign * w);
+                profile = profile.max((f - 1.0).abs());
+            }
+        }
+    }
+    let nav = SIGMAS * d.accel_scale_sigma;
+    (gm * gm + profile * profile + nav * nav).sqrt()
+}
+
+/// The exit leg of a nominal flight: its switch and the point where the dynamic pressure has
+/// fallen to [`LATER_Q_FRACTION`] of the switch's, each with the leg's path still ahead (the
+/// leg ends where the dynamic pressure has fallen to e^-2 of the switch's: two scale heights
+/// of climb), km.
+struct ExitLeg {
+    switch: (TrajectoryRow, f64),
+    later: Option<(TrajectoryRow, f64)>,
+}
+
+fn exit_leg(rows: &[TrajectoryRow], t_switch_s: f64) -> Option<ExitLeg> {
+    let i = rows.iter().position(|r| r.time_s >= t_switch_s)?;
+    let q0 = rows[i].dynamic_pressure_kpa;
+    let mut along = vec![0.0];
+    for w in rows[i..].windows(2) {
+        if w[0].dynamic_pressure_kpa < q0 * (-2.0f64).exp() {
+            break;
+        }
+        let last = along[along.len() - 1];
+        along.push(last + w[0].speed_relative_km_s * (w[1].time_s - w[0].time_s));
+    }
+    let path = along[along.len() - 1];
+    let later = rows[i..i + along.len()]
+        .iter()
+        .position(|r| r.dynamic_pressure_kpa < LATER_Q_FRACTION * q0)
+        .map(|k| (rows[i + k].clone(), path - along[k]));
+    Some(ExitLeg {
+        switch: (rows[i].clone(), path),
+        later,
+    })
+}
+
+/// The rows of the exit leg only (memory bounded by the leg, whatever the step).
+struct LegSink {
+    after_s: f64,
+    rows: Vec<TrajectoryRow>,
+}
+
+impl RowSink for LegSink {
+    fn write(&mut self, rows: &[TrajectoryRow]) -> Result<(), String> {
+        let q0 = self.rows.first().map(|r| r.dynamic_pressure_kpa);
+        for r in rows.iter().filter(|r| r.time_s >= self.after_s) {
+            if q0.is_some_and(|q| r.dynamic_pressure_kpa < q * (-2.0f64).exp()) {
+                break;
+            }
+            self.rows.push(r.clone());
+        }
+        Ok(())
+    }
+}
+
+/// The nominal flight again, its rows from the switch at `t_switch_s` to the leg's end.
+fn leg_rows(s: &Scenario, cfg: &RunConfig, t_switch_s: f64) -> Vec<TrajectoryRow> {
+    let sink = Arc::new(Mutex::new(LegSink {
+        after_s: t_switch_s,
+        rows: Vec::new(),
+    }));
+    let mut case = case_from_scenario(s, cfg, true);
+    case.trajectory_sink = Some(SinkHandle(sink.clone()));
+    drop(run_batch(cfg, &[case]));
+    let rows = sink
+        .lock()
+        .map(|mut g| std::mem::take(&mut g.rows))
+        .unwrap_or_default();
+    rows
+}
+
+/// A dispersion's stress level: its 3-sigma (normal kinds) or half-width (uniform); 0 when
+/// it is not dispersed.
+fn level(kind: DistributionKind, sigma: f64, half_width: f64) -> f64 {
+    match kind {
+        DistributionKind::None => 0.0,
+        DistributionKind::Uniform => half_width,
+        DistributionKind::Normal | DistributionKind::TruncatedNormal => SIGMAS * sigma,
+    }
+}
+
+/// The stress cases of a candidate (label, case), from its nominal flight `rows`.
+fn stresses(
+    s: &Scenario,
+    cfg: &RunConfig,
+    rows: &[TrajectoryRow],
+    t_switch_s: f64,
+) -> Vec<(String, CaseSpec)> {
+    let nominal = case_from_scenario(s, cfg, false);
+    let mut out = vec![("nominal".to_string(), nominal.clone())];
+    if let Some(leg) = exit_leg(rows, t_switch_s) {
+        for (row, ahead) in std::iter::once(leg.switch).chain(leg.later) {
+            let eps = density_uncertainty(s, cfg, ahead, row.altitude_km);
+            if eps <= 0.0 {
+                continue;
+            }
+            for f in [1.0 - eps, 1.0 + eps] {
+                let mut c = nominal.clone();
+                c.density_step = Some(DensityStep {
+                    after_s: row.time_s,
+                    factor: f,
+                });
+                out.push((format!("density x{f:.3} from {:.0} s", row.time_s), c));
+            }
+        }
+    }
+    let d = &s.dispersions;
+    let mut entry = |name: &str, dx: f64, apply: &dyn Fn(&mut Scenario, f64)| {
+        for sign in [-1.0, 1.0] {
+            let mut t = s.clone();
+            apply(&mut t, sign * dx);
+            out.push((format!("{name} {:+}", sign * dx), case_from_scenario(&t, cfg, false)));
+        }
+    };
+    let fpa = level(
+        d.flight_path_angle_distribution,
+        d.flight_path_angle_sigma_deg,
+        d.flight_path_angle_half_width_deg,
+    );
+    if fpa > 0.0 {
+        entry("flight-path angle (deg)", fpa, &|t, x| t.entry.flight_path_angle_deg += x);
+    }
+    let speed = level(
+        d.entry_speed_distribution,
+        d.entry_speed_sigma_km_s,
+        d.entry_speed_half_width_km_s,
+    );
+    if speed > 0.0 {
+        entry("entry speed (km/s)", speed, &|t, x| {
+            for v in [&mut t.entry.inertial_speed_km_s, &mut t.entry.relative_speed_km_s] {
+                if let Some(v) = v.as_mut() {
+                    *v += x;
+                }
+            }
+        });
+    }
+    let factors = [
+        (
+            "density bias",
+            level(d.density_bias_distribution, d.density_bias_sigma, d.density_bias_half_width),
+        ),
+        (
+            "L/D",
+            level(
+                d.lift_to_drag_scale_distribution,
+                d.lift_to_drag_scale_sigma,
+                d.lift_to_drag_scale_half_width,
+            ),
+        ),
+        (
+            "ballistic coefficient",
+            level(
+                d.ballistic_coefficient_scale_distribution,
+                d.ballistic_coefficient_scale_sigma,
+                d.ballistic_coefficient_scale_half_width,
+            ),
+        ),
+    ];
+    for (k, (name, x)) in factors.into_iter().enumerate() {
+        if x <= 0.0 {
+            continue;
+        }
+        for sign in [-1.0, 1.0] {
+            let mut c = nominal.clone();
+            let f = 1.0 + sign * x;
+            match k {
+                0 => c.density_scale *= f,
+                1 => c.lift_to_drag *= f,
+                _ => c.ballistic_coefficient_kg_m2 *= f,
+            }
+            out.push((format!("{name} x{f:.3}"), c));
+        }
+    }
+    out
+}
+
+/// One candidate's verdict: stress cases matched, of how many, and the first that did not.
+#[derive(Debug, Clone)]
+struct Verdict {
+    matched: usize,
+    cases: usize,
+    first_miss: Option<String>,
+    switch_s: Option<f64>,
+}
+
+impl Verdict {
+    fn passes(&self) -> bool {
+        self.switch_s.is_some() && self.matched == self.cases
+    }
+}
+
+fn check(
+    entry: &LawEntry,
+    s: &Scenario,
+    cfg: &RunConfig,
+    table: &toml::Table,
+    derived: &Derived,
+    spec: &ReserveSpec,
+    x_deg: f64,
+) -> Result<Verdict, SetupError> {
+    let mut d = derived.clone();
+    d.insert(spec.key, x_deg, "candidate");
+    let law = build(entry, s, cfg, table, Some(&d))?;
+    let cfg = RunConfig {
+        guidance: Some(law),
+        ..cfg.clone()
+    };
+    let out = run_batch(&cfg, &[case_from_scenario(s, &cfg, false)]).remove(0);
+    let Some(t) = out.summary.phase_change_time_s else {
+        return Ok(Verdict {
+            matched: 0,
+            cases: 1,
+            first_miss: Some("the nominal case never switches phase".into()),
+            switch_s: None,
+        });
+    };
+    let rows = leg_rows(s, &cfg, t);
+    let cases = stresses(s, &cfg, &rows, t);
+    let specs: Vec<CaseSpec> = cases.iter().map(|(_, c)| c.clone()).collect();
+    let outs = run_batch(&cfg, &specs);
+    let mut v = Verdict {
+        matched: 0,
+        cases: cases.len(),
+        first_miss: None,
+        switch_s: Some(t),
+    };
+    for ((label, _), o) in cases.iter().zip(&outs) {
+        if o.summary.outcome == Outcome::TargetMatch {
+            v.matched += 1;
+        } else if v.first_miss.is_none() {
+            v.first_miss = Some(format!(
+                "{label}: {}{}",
+                o.summary.outcome.as_str(),
+                o.summary
+                    .apoapsis_altitude_km
+                    .map_or(String::new(), |a| format!(" at {a:.1} km"))
+            ));
+        }
+    }
+    if std::env::var_os("AEROCAP_DEBUG_RESERVE").is_some() {
+        eprintln!("{} = {x_deg}: {v:?}", spec.key);
+    }
+    Ok(v)
+}
+
+/// The plan bank of `spec` for scenario `s` and the rule's account of it.
+pub fn search(
+    entry: &LawEntry,
+    s: &Scenario,
+    cfg: &RunConfig,
+    table: &toml::Table,
+    derived: &Derived,
+    spec: &ReserveSpec,
+) -> Result<(f64, String), SetupError> {
+    let (a, b) = spec.range_deg;
+    // From the far end (most reserve) towards the limit the plan approaches.
+    let (far, near) = match spec.side {
+        ReserveSide::LiftDown => (a, b),
+        ReserveSide::LiftUp => (b, a),
+    };
+    let towards = (near - far).signum();
+    let c = |x: f64| check(entry, s, cfg, table, derived, spec, x);
+    let n = ((near - far).abs() / SCAN_STEP_DEG).round() as usize;
+    let mut last_pass: Option<(f64, Verdict)> = None;
+    let mut best: Option<(f64, Verdict)> = None;
+    let mut first_fail: Option<(f64, Verdict)> = None;
+    for k in 0..=n {
+        let x = (far + towards * SCAN_STEP_DEG * k as f64).clamp(a.min(b), a.max(b));
+        let v = c(x)?;
+        if best.as_ref().is_none_or(|(_, bv)| v.matched * bv.cases > bv.matched * v.cases) {
+            best = Some((x, v.clone()));
+        }
+        if v.passes() && first_fail.is_none() {
+            last_pass = Some((x, v));
+        } else if last_pass.is_some() {
+            first_fail = Some((x, v));
+            break;
+        }
+    }
+    let side = match spec.side {
+        ReserveSide::LiftDown => "lift-down",
+        ReserveSide::LiftUp => "lift-up",
+    };
+    let Some((good, good_v)) = last_pass else {
+        let (x, v) = best.expect("scanned");
+        return Ok((
+            x,
+            format!(
+                "no plan bank in [{a}, {b}] deg matches every stress case; {x} deg matches the most, {} of {} (first miss: {})",
+                v.matched,
+                v.cases,
+                v.first_miss.unwrap_or_default()
+            ),
+        ));
+    };
+    let Some((bad, bad_v)) = first_fail else {
+        return Ok((
+            good,
+            format!(
+                "{good} deg, at the {side} end of the range: all {} stress cases match",
+                good_v.cases
+            ),
+        ));
+    };
+    // One step back from the last bank that passed before the first that failed.
+    let x = (good - towards * EDGE_BACKOFF_DEG).clamp(a.min(b), a.max(b));
+    Ok((
+        x,
+        format!(
+            "{EDGE_BACKOFF_DEG} deg back from {good} deg, the last bank of the scan from {far} deg at which all {} stress cases match (nominal switch at {:.0} s; {bad} deg misses: {})",
+            good_v.cases,
+            good_v.switch_s.unwrap_or(f64::NAN),
+            bad_v.first_miss.unwrap_or_default()
+        ),
+    ))
+}
