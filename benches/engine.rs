@@ -43,6 +43,7 @@ fn kernels(c: &mut Criterion) {
         cos_bank: F64v::splat(0.5),
         sin_bank: F64v::splat(0.866),
         density_scale: F64v::ONE,
+        density_gradient_per_km: F64v::ZERO,
         heat_coeff: F64v::splat(cfg.heating.coefficient(1.125)),
         wind_scale: F64v::ZERO,
     };
@@ -146,6 +147,7 @@ fn guidance(c: &mut Criterion) {
             profile: BankProfile::constant(cos.acos()),
             model: VehicleModel {
                 density_scale: 1.0,
+                density_gradient_per_km: 0.0,
                 lift_to_drag: 1.5,
                 ballistic_coefficient_kg_m2: 1025.0,
             },

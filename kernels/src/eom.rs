@@ -72,6 +72,10 @@ pub struct LaneParams {
     pub sin_bank: F64v,
     /// Multiplies the model density (truth dispersions, robustness cases).
     pub density_scale: F64v,
+    /// A further factor exp(this x altitude), 1/km: the predictors' estimate of how the
+    /// density factor changes with altitude (0 for the truth, which carries its profile in
+    /// `density_scale`; with every lane 0 the factor is skipped).
+    pub density_gradient_per_km: F64v,
     /// See [`HeatingModel::coefficient`].
     pub heat_coeff: F64v,
     /// Multiplies the wind table (truth: the case's wind scale; predictors: 0, the guidance
@@ -144,7 +148,12 @@ impl<A: DensityModel> Dynamics<'_, A> {
         let (radius_km, altitude_km) = (at.radius_km, at.altitude_km);
         let speed = v_air.norm();
         let rho = if self.atmosphere_enabled {
-            self.atmosphere.density_kg_m3(at) * p.density_scale
+            let rho = self.atmosphere.density_kg_m3(at) * p.density_scale;
+            if p.density_gradient_per_km.simd_ne(F64v::ZERO).any() {
+                rho * crate::fastmath::exp(p.density_gradient_per_km * altitude_km)
+            } else {
+                rho
+            }
         } else {
             F64v::ZERO
         };

@@ -322,6 +322,7 @@ fn validation_rk4_is_fourth_order_on_a_kepler_orbit() {
         cos_bank: F64v::ONE,
         sin_bank: F64v::ZERO,
         density_scale: F64v::ONE,
+        density_gradient_per_km: F64v::ZERO,
         heat_coeff: F64v::ZERO,
         wind_scale: F64v::ZERO,
     };

@@ -265,8 +265,10 @@ const MIN_STEP_S: f64 = 1e-3;
 /// The vehicle and atmosphere a prediction flies (the guidance's model, not the truth).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VehicleModel {
-    /// Nominal model density x this factor.
+    /// Nominal model density x this factor...
     pub density_scale: f64,
+    /// ... x exp(this x altitude), 1/km (0: the factor is the same at every altitude).
+    pub density_gradient_per_km: f64,
     pub lift_to_drag: f64,
     pub ballistic_coefficient_kg_m2: f64,
 }
@@ -405,6 +407,7 @@ impl Lanes {
                 cos_bank: F64v::ONE,
                 sin_bank: z,
                 density_scale: z,
+                density_gradient_per_km: F64v::ZERO,
                 heat_coeff: z,
                 // The guidance does not know the wind: predictions fly still air.
                 wind_scale: z,
@@ -452,6 +455,7 @@ impl Lanes {
         );
         put(&mut self.p.lift_to_drag, lane, m.lift_to_drag);
         put(&mut self.p.density_scale, lane, m.density_scale);
+        put(&mut self.p.density_gradient_per_km, lane, m.density_gradient_per_km);
         put(&mut self.t, lane, 0.0);
         put(&mut self.h, lane, step_s);
         put(&mut self.k_valid, lane, 0.0);

@@ -44,6 +44,9 @@ pub struct ReserveSpec {
     pub key: &'static str,
     pub side: ReserveSide,
     pub range_deg: (f64, f64),
+    /// Another structure of the law to try when no plan bank passes every stress case: this
+    /// key at this value (PredGuid: no cruise), kept when it passes more of them.
+    pub alternative: Option<(&'static str, f64)>,
 }
 
 /// One registered law.

@@ -125,23 +125,68 @@ pub fn horizon_s(inp: &DeriveInputs, reference_s: f64) -> (f64, String) {
     }
 }
 
-/// The correlation length of the density perturbation the estimator's forecast assumes: the
-/// scenario's model of its atmosphere's variability, the Gauss-Markov set of
-/// `[dispersions]` (0 when it has none).
-pub fn density_correlation_length_km(s: &Scenario) -> (f64, String) {
+/// Noise floor of the measured density factor when the scenario disperses no perturbation
+/// (the first-order filter's lag on a changing factor), a choice.
+pub const DENSITY_NOISE_FLOOR: f64 = 0.01;
+/// Correlation length the fit assumes without a Gauss-Markov perturbation, km (a choice: one
+/// independent sample per 100 km of path).
+pub const DENSITY_NOISE_LENGTH_FLOOR_KM: f64 = 100.0;
+
+/// The estimator's density-gradient fit (`crate::guidance::common::estimator`): its prior
+/// from the envelope (3 sigma_w of the profile weight times the mean absolute gradient of the
+/// envelope's log-ratios over the pass altitudes, from the pull-up to six scale heights
+/// above it; 0 without an envelope: no fit), its noise from the Gauss-Markov set.
+pub fn density_fit(f: &Side) -> Vec<(&'static str, f64, String)> {
+    let s = f.scenario;
     let d = &s.dispersions;
-    if d.density_gm_sigma > 0.0 {
-        (
-            d.density_gm_correlation_length_km,
-            format!(
-                "dispersions.density_gm_correlation_length_km (the atmosphere's perturbation model: sigma {})",
-                d.density_gm_sigma
-            ),
-        )
-    } else {
-        (
-            0.0,
-            "0: dispersions.density_gm_sigma = 0, no perturbation to forecast".to_string(),
-        )
+    let atm = f.atmosphere;
+    let sigma_w = d.density_profile_sigma;
+    let mut grad = 0.0;
+    if sigma_w > 0.0 && atm.has_envelope() {
+        let h0 = f.facts.pull_up_altitude_km.unwrap_or(0.0);
+        let top = (h0 + 6.0 * f.scale_height_km(h0)).min(atm.interface_altitude_km());
+        let n = 24;
+        let mut sum = 0.0;
+        for sign in [-1.0, 1.0] {
+            for k in 0..n {
+                let (a, b) = (
+                    h0 + (top - h0) * k as f64 / n as f64,
+                    h0 + (top - h0) * (k + 1) as f64 / n as f64,
+                );
+                let g = |h: f64| atm.profile_factor(h, sign).ln();
+                sum += ((g(b) - g(a)) / (b - a)).abs();
+            }
+        }
+        grad = 3.0 * sigma_w * sum / (2 * n) as f64;
     }
+    let gm = d.density_gm_sigma > 0.0;
+    vec![
+        (
+            "density_gradient_sigma_per_km",
+            grad,
+            if grad > 0.0 {
+                format!("3 x dispersions.density_profile_sigma ({sigma_w}) x the envelope's mean |d ln(high or low / mean) / dh| over the pass altitudes")
+            } else {
+                "0: no profile envelope dispersed, no gradient fitted".to_string()
+            },
+        ),
+        (
+            "density_noise_sigma",
+            if gm { d.density_gm_sigma } else { DENSITY_NOISE_FLOOR },
+            if gm {
+                "dispersions.density_gm_sigma".to_string()
+            } else {
+                format!("{DENSITY_NOISE_FLOOR}: no Gauss-Markov perturbation (the filter's floor)")
+            },
+        ),
+        (
+            "density_noise_length_km",
+            if gm { d.density_gm_correlation_length_km } else { DENSITY_NOISE_LENGTH_FLOOR_KM },
+            if gm {
+                "dispersions.density_gm_correlation_length_km".to_string()
+            } else {
+                format!("{DENSITY_NOISE_LENGTH_FLOOR_KM} km: no Gauss-Markov perturbation")
+            },
+        ),
+    ]
 }

@@ -94,8 +94,39 @@ fn derive_all(
     let mut derived = (entry.derive)(&inputs);
     derived.values.retain(|k, _| is_auto(table, k));
     if let Some(spec) = entry.reserve.filter(|r| is_auto(table, r.key)) {
-        let (value, rule) = reserve::search(entry, s, cfg, table, &derived, &spec)?;
+        // The structure without the plan (the alternative) was derived already: no search.
+        if let Some((key, alt)) = spec.alternative.filter(|(k, a)| derived.get(k) == Some(*a)) {
+            let far = match spec.side {
+                crate::guidance::registry::ReserveSide::LiftDown => spec.range_deg.0,
+                crate::guidance::registry::ReserveSide::LiftUp => spec.range_deg.1,
+            };
+            derived.insert(spec.key, far, format!("not flown: {key} = {alt}"));
+            return Ok(derived);
+        }
+        let (value, rule, verdict) = reserve::search(entry, s, cfg, table, &derived, &spec)?;
         derived.insert(spec.key, value, rule);
+        if let Some((key, alt)) = spec.alternative.filter(|(k, _)| is_auto(table, k)) {
+            if !verdict.passes() {
+                let mut other = derived.clone();
+                other.insert(key, alt, "");
+                let v = reserve::check(entry, s, cfg, table, &other, &spec, value)?;
+                if v.matched * verdict.cases > verdict.matched * v.cases {
+                    derived.insert(
+                        key,
+                        alt,
+                        format!(
+                            "{alt}: with it {} of {} stress cases match, against {} of {} with {} = {} (src/setup/reserve.rs)",
+                            v.matched,
+                            v.cases,
+                            verdict.matched,
+                            verdict.cases,
+                            key,
+                            derived.get(key).unwrap_or(f64::NAN)
+                        ),
+                    );
+                }
+            }
+        }
     }
     Ok(derived)
 }

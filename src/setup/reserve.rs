@@ -255,20 +255,20 @@ fn stresses(
 
 /// One candidate's verdict: stress cases matched, of how many, and the first that did not.
 #[derive(Debug, Clone)]
-struct Verdict {
-    matched: usize,
-    cases: usize,
-    first_miss: Option<String>,
-    switch_s: Option<f64>,
+pub struct Verdict {
+    pub matched: usize,
+    pub cases: usize,
+    pub first_miss: Option<String>,
+    pub switch_s: Option<f64>,
 }
 
 impl Verdict {
-    fn passes(&self) -> bool {
+    pub fn passes(&self) -> bool {
         self.switch_s.is_some() && self.matched == self.cases
     }
 }
 
-fn check(
+pub(crate) fn check(
     entry: &LawEntry,
     s: &Scenario,
     cfg: &RunConfig,
@@ -322,7 +322,8 @@ fn check(
     Ok(v)
 }
 
-/// The plan bank of `spec` for scenario `s` and the rule's account of it.
+/// The plan bank of `spec` for scenario `s`, the rule's account of it, and the stress
+/// verdict at the bank chosen.
 pub fn search(
     entry: &LawEntry,
     s: &Scenario,
@@ -330,7 +331,7 @@ pub fn search(
     table: &toml::Table,
     derived: &Derived,
     spec: &ReserveSpec,
-) -> Result<(f64, String), SetupError> {
+) -> Result<(f64, String, Verdict), SetupError> {
     let (a, b) = spec.range_deg;
     // From the far end (most reserve) towards the limit the plan approaches.
     let (far, near) = match spec.side {
@@ -362,27 +363,25 @@ pub fn search(
     };
     let Some((good, good_v)) = last_pass else {
         let (x, v) = best.expect("scanned");
-        return Ok((
-            x,
-            format!(
-                "no plan bank in [{a}, {b}] deg matches every stress case; {x} deg matches the most, {} of {} (first miss: {})",
-                v.matched,
-                v.cases,
-                v.first_miss.unwrap_or_default()
-            ),
-        ));
+        let text = format!(
+            "no plan bank in [{a}, {b}] deg matches every stress case; {x} deg matches the most, {} of {} (first miss: {})",
+            v.matched,
+            v.cases,
+            v.first_miss.clone().unwrap_or_default()
+        );
+        return Ok((x, text, v));
     };
     let Some((bad, bad_v)) = first_fail else {
-        return Ok((
-            good,
-            format!(
-                "{good} deg, at the {side} end of the range: all {} stress cases match",
-                good_v.cases
-            ),
-        ));
+        let text = format!(
+            "{good} deg, at the {side} end of the range: all {} stress cases match",
+            good_v.cases
+        );
+        return Ok((good, text, good_v));
     };
     // One step back from the last bank that passed before the first that failed.
     let x = (good - towards * EDGE_BACKOFF_DEG).clamp(a.min(b), a.max(b));
+    // The bank backed off to passed the scan (it lies between the far end and `good`).
+    let verdict = good_v.clone();
     Ok((
         x,
         format!(
@@ -391,5 +390,6 @@ pub fn search(
             good_v.switch_s.unwrap_or(f64::NAN),
             bad_v.first_miss.unwrap_or_default()
         ),
+        verdict,
     ))
 }

@@ -143,6 +143,7 @@ fn validation_predictor_matches_the_truth_integration() {
             profile: BankProfile::constant(b),
             model: VehicleModel {
                 density_scale: 1.0,
+                density_gradient_per_km: 0.0,
                 lift_to_drag: s.vehicle.lift_to_drag,
                 ballistic_coefficient_kg_m2: s.vehicle.ballistic_coefficient_kg_m2,
             },

@@ -51,6 +51,7 @@ fn sample_states(law: &str) -> Vec<([f64; 3], [f64; 3], f64)> {
 fn jobs(states: &[([f64; 3], [f64; 3], f64)]) -> Vec<Job> {
     let model = VehicleModel {
         density_scale: 1.0,
+        density_gradient_per_km: 0.0,
         lift_to_drag: 1.5,
         ballistic_coefficient_kg_m2: 1025.0,
     };

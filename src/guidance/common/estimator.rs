@@ -3,13 +3,13 @@
 //! coefficient) over the nominal model density gives the density factor; the lift over drag
 //! components give L/D. Both pass through first-order filters x += k (measurement - x).
 //!
-//! The density factor a prediction flies is a forecast, not the factor measured now: the
-//! atmosphere's density perturbation decorrelates over a path length L (its Gauss-Markov
-//! model), so over the rest of the pass (path S) it relaxes from the value measured now
-//! towards the pass's long-run factor (the path-weighted mean of every measurement so far).
-//! For a first-order process the expected mean over S of a deviation d0 is
-//! d0 (1 - e^-x) / x, x = S / L: the forecast is that mean. Without a correlation length
-//! (no perturbation model) it is the factor measured now.
+//! Where the scenario's atmosphere has an uncertain shape (an envelope of profiles), the
+//! density factor also changes with altitude, and the climb out of the pass flies through
+//! altitudes where the factor measured now is wrong. The estimator then fits the gradient b of
+//! ln(factor) with altitude to every measurement of the pass (a path-weighted regression, one
+//! independent sample per correlation length of the density noise, with the envelope's
+//! gradient uncertainty as the prior on b: posterior mean b = (n cov / s^2) / (n var / s^2 +
+//! 1 / sigma_b^2)), and the predictions fly the factor measured now times exp(b (h - h_now)).
 
 use crate::engine::G0_M_S2;
 use crate::guidance::law::Nav;
@@ -64,9 +64,25 @@ pub struct EstimatorGains {
     pub min_g_load: f64,
     pub density_gain: f64,
     pub lift_to_drag_gain: f64,
-    /// Correlation length of the density perturbation the forecast assumes, km (0: none, the
-    /// forecast is the factor measured now).
-    pub density_correlation_length_km: f64,
+    /// Prior sigma of the density factor's altitude gradient d ln(factor) / dh, 1/km (0: no
+    /// gradient is fitted).
+    pub density_gradient_sigma_per_km: f64,
+    /// The density noise the fit weighs samples by: sigma of ln(factor) and its correlation
+    /// length along the path, km.
+    pub density_noise_sigma: f64,
+    pub density_noise_length_km: f64,
+    /// The planet radius (altitudes of the fit), km.
+    pub planet_radius_km: f64,
+}
+
+/// Path-weighted sums of the regression of ln(factor) on altitude.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct GradientFit {
+    n: f64,
+    h: f64,
+    y: f64,
+    hh: f64,
+    hy: f64,
 }
 
 /// The running estimates of one lane.
@@ -75,14 +91,12 @@ pub struct Estimator {
     pub density_bias: f64,
     pub lift_to_drag: f64,
     pub nominal_beta_kg_m2: f64,
-    /// Path-weighted sum of the measured factors and the path they cover, km.
-    measured_sum: f64,
-    measured_path_km: f64,
-    /// Time of the last measurement, s.
+    /// Altitude and time of the last measurement, km and s.
+    altitude_km: f64,
     last_t_s: Option<f64>,
-    /// The rest of the pass as the last exiting prediction flew it, km of path.
-    remaining_path_km: f64,
-    correlation_length_km: f64,
+    fit: GradientFit,
+    /// The fitted gradient, 1/km (0 until fitted).
+    pub density_gradient_per_km: f64,
 }
 
 impl Estimator {
@@ -91,42 +105,38 @@ impl Estimator {
             density_bias: 1.0,
             lift_to_drag: nominal_lift_to_drag,
             nominal_beta_kg_m2,
-            measured_sum: 0.0,
-            measured_path_km: 0.0,
+            altitude_km: f64::NAN,
             last_t_s: None,
-            remaining_path_km: f64::INFINITY,
-            correlation_length_km: 0.0,
+            fit: GradientFit::default(),
+            density_gradient_per_km: 0.0,
         }
     }
 
-    /// The long-run density factor: the path-weighted mean of the measurements so far (the
-    /// filtered factor before the first).
-    pub fn long_run_density_factor(&self) -> f64 {
-        if self.measured_path_km > 0.0 {
-            self.measured_sum / self.measured_path_km
-        } else {
-            self.density_bias
+    /// Fold one measured factor into the gradient fit and update the gradient.
+    fn fit_gradient(&mut self, nav: &Nav, ratio: f64, k: &EstimatorGains) {
+        let h = nav.r.length() - k.planet_radius_km;
+        let ds = self
+            .last_t_s
+            .map_or(0.0, |t0| (nav.t_s - t0) * nav.v_rel.length());
+        self.last_t_s = Some(nav.t_s);
+        self.altitude_km = h;
+        if k.density_gradient_sigma_per_km <= 0.0 || !(ratio > 0.0) || ds <= 0.0 {
+            return;
         }
-    }
-
-    /// The density factor the rest of the pass is forecast to fly (see the module doc).
-    pub fn forecast_density_factor(&self) -> f64 {
-        let l = self.correlation_length_km;
-        if l <= 0.0 || !self.remaining_path_km.is_finite() {
-            return self.density_bias;
-        }
-        let x = self.remaining_path_km / l;
-        let keep = if x < 1e-9 { 1.0 } else { (1.0 - (-x).exp()) / x };
-        let slow = self.long_run_density_factor();
-        slow + (self.density_bias - slow) * keep
-    }
-
-    /// A prediction that exited after `duration_s` from speed `speed_rel_km_s`: the rest of
-    /// the pass for the next forecasts.
-    pub fn note_remaining(&mut self, duration_s: f64, speed_rel_km_s: f64) {
-        if duration_s.is_finite() && duration_s > 0.0 {
-            self.remaining_path_km = duration_s * speed_rel_km_s;
-        }
+        let w = ds / k.density_noise_length_km.max(1e-9);
+        let y = ratio.ln();
+        let f = &mut self.fit;
+        f.n += w;
+        f.h += w * h;
+        f.y += w * y;
+        f.hh += w * h * h;
+        f.hy += w * h * y;
+        let hbar = f.h / f.n;
+        let var = (f.hh / f.n - hbar * hbar).max(0.0);
+        let cov = f.hy / f.n - hbar * f.y / f.n;
+        let s2 = k.density_noise_sigma.max(1e-6).powi(2);
+        let prior = 1.0 / k.density_gradient_sigma_per_km.powi(2);
+        self.density_gradient_per_km = (f.n * cov / s2) / (f.n * var / s2 + prior);
     }
 
     /// Fold in one pass's measurement (when the load is measurable); returns what was sensed.
@@ -141,16 +151,8 @@ impl Estimator {
             if nav.model_density_kg_m3 > 0.0 {
                 let ratio = rho / nav.model_density_kg_m3;
                 self.density_bias = filter(self.density_bias, ratio, k.density_gain);
-                let ds = self
-                    .last_t_s
-                    .map_or(0.0, |t0| (nav.t_s - t0) * nav.v_rel.length());
-                if ratio.is_finite() && ds > 0.0 {
-                    self.measured_sum += ratio * ds;
-                    self.measured_path_km += ds;
-                }
-                self.last_t_s = Some(nav.t_s);
+                self.fit_gradient(nav, ratio, k);
             }
-            self.correlation_length_km = k.density_correlation_length_km;
             self.lift_to_drag = filter(
                 self.lift_to_drag,
                 sensed.lift_km_s2 / sensed.drag_km_s2,
@@ -160,11 +162,18 @@ impl Estimator {
         sensed
     }
 
-    /// The model the predictor flies: nominal atmosphere x estimated factor, estimated L/D,
-    /// nominal ballistic coefficient.
+    /// The model the predictor flies: nominal atmosphere x estimated factor (x exp(b (h -
+    /// h_now)) with a fitted gradient b), estimated L/D, nominal ballistic coefficient.
     pub fn model(&self) -> VehicleModel {
+        let b = self.density_gradient_per_km;
+        let (scale, gradient) = if b != 0.0 && self.altitude_km.is_finite() {
+            (self.density_bias * (-b * self.altitude_km).exp(), b)
+        } else {
+            (self.density_bias, 0.0)
+        };
         VehicleModel {
-            density_scale: self.forecast_density_factor(),
+            density_scale: scale,
+            density_gradient_per_km: gradient,
             lift_to_drag: self.lift_to_drag,
             ballistic_coefficient_kg_m2: self.nominal_beta_kg_m2,
         }

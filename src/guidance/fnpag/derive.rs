@@ -3,7 +3,7 @@
 
 use super::params::reference;
 use crate::guidance::derived::Derived;
-use crate::guidance::similarity::{density_correlation_length_km, horizon_s, DeriveInputs};
+use crate::guidance::similarity::{density_fit, horizon_s, DeriveInputs};
 
 pub fn derive(inp: &DeriveInputs) -> Derived {
     let (f, r) = (&inp.flown, &inp.reference);
@@ -26,8 +26,9 @@ pub fn derive(inp: &DeriveInputs) -> Derived {
             reference::MISS_TOLERANCE_KM
         ),
     );
-    let (l, why) = density_correlation_length_km(f.scenario);
-    d.insert("density_correlation_length_km", l, why);
+    for (k, v, why) in density_fit(f) {
+        d.insert(k, v, why);
+    }
     let (h, why) = horizon_s(inp, reference::PREDICTOR_MAX_TIME_S);
     d.insert("predictor.max_time_s", h, why);
     d

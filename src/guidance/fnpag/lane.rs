@@ -526,9 +526,6 @@ impl LaneGuidance for FnpagLane {
             return self.start_cycle(nav);
         }
         self.predicted_apoapsis_km = pred.apoapsis_altitude_km;
-        if pred.end == PredictedEnd::Exited {
-            self.est.note_remaining(pred.duration_s, nav.v_rel.length());
-        }
         if std::mem::take(&mut self.first_of_cycle) {
             self.predictive_lateral(nav, pred);
         }

@@ -30,6 +30,7 @@ pub const LAW: LawEntry = LawEntry {
     reserve: Some(ReserveSpec {
         key: "sigma_d_deg",
         side: ReserveSide::LiftDown,
+        alternative: None,
         range_deg: (90.0, 180.0),
     }),
 };

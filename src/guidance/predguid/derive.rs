@@ -5,7 +5,7 @@
 
 use super::params::thesis;
 use crate::guidance::derived::Derived;
-use crate::guidance::similarity::{density_correlation_length_km, horizon_s, round_altitude, DeriveInputs, Side};
+use crate::guidance::similarity::{density_fit, horizon_s, round_altitude, DeriveInputs, Side};
 
 /// The cruise altitude and why: where holding altitude at the entry speed takes the thesis
 /// vehicle's fraction of its lift at its 34 km cruise (a vehicle with less lift per drag, or
@@ -101,8 +101,9 @@ pub fn derive(inp: &DeriveInputs) -> Derived {
         f.scenario.target.apoapsis_tolerance_km,
         "target.apoapsis_tolerance_km (the thesis's 50 km is its target band)",
     );
-    let (l, why) = density_correlation_length_km(f.scenario);
-    d.insert("density_correlation_length_km", l, why);
+    for (k, v, why) in density_fit(f) {
+        d.insert(k, v, why);
+    }
     let (h, why) = horizon_s(inp, thesis::PREDICTOR_MAX_TIME_S);
     d.insert("predictor.max_time_s", h, why);
     d

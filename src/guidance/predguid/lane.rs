@@ -9,7 +9,7 @@ use crate::guidance::common::Estimator;
 use crate::guidance::law::{
     BankCommand, LaneGuidance, LaneStart, LawCounters, Nav, Request, Telemetry, Via,
 };
-use crate::guidance::predictor::{BankProfile, PredictedEnd, Prediction, PredictionRequest};
+use crate::guidance::predictor::{BankProfile, Prediction, PredictionRequest};
 use glam::DVec3;
 use std::sync::Arc;
 
@@ -264,8 +264,12 @@ impl LaneGuidance for PredGuidLane {
             return Request::Done;
         }
         let sensed = self.est.update(nav, &self.p.estimator);
-        if sensed.g_load < self.p.guidance_min_g_load {
-            return Request::Done; // no new command this pass (figure 3.2)
+        // Guidance starts once the load allows it (figure 3.2); on the way out it keeps
+        // commanding below that load until exit only where the rest of the pass still has
+        // drag worth steering (`command_to_exit`: Titan's climb from 0.1 g lasts 30 minutes).
+        let below = sensed.g_load < self.p.guidance_min_g_load;
+        if below && (self.phase == Phase::Entry || !self.p.command_to_exit) {
+            return Request::Done;
         }
         if self.phase == Phase::Entry {
             if self.p.cruise {
@@ -302,9 +306,6 @@ impl LaneGuidance for PredGuidLane {
     fn on_prediction(&mut self, nav: &Nav, pred: &Prediction) -> Request {
         let apoapsis_km = pred.apoapsis_altitude_km;
         self.predicted_apoapsis_km = apoapsis_km;
-        if pred.end == PredictedEnd::Exited {
-            self.est.note_remaining(pred.duration_s, nav.v_rel.length());
-        }
         match std::mem::replace(&mut self.pending, Pending::None) {
             Pending::ReversalWay => {
                 // The probe is a phase check of this pass with the reversal through lift

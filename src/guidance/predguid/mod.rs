@@ -35,6 +35,7 @@ pub const LAW: LawEntry = LawEntry {
     reserve: Some(ReserveSpec {
         key: "phase_check_bank_deg",
         side: ReserveSide::LiftUp,
+        alternative: Some(("energy_management", 0.0)),
         range_deg: (30.0, 90.0),
     }),
 };
