@@ -135,6 +135,7 @@ fn guidance(c: &mut Criterion) {
         adaptive: None,
         tiers: StepTiers::NONE, // the fixed step everywhere
         coast: aerocap::scenario::CoastKind::Zonal,
+        coast_steps: aerocap::kernels::coast::PREDICTOR_COAST_STEPS,
     };
     let (r, v, speed) = targeting_state(&s);
     let job = |cos: f64| Job {
@@ -162,6 +163,7 @@ fn guidance(c: &mut Criterion) {
     // The coast to the real apoapsis (sim.coast = "zonal") against the exit's two-body orbit.
     let two_body = PredictorSettings {
         coast: aerocap::scenario::CoastKind::TwoBody,
+        coast_steps: aerocap::kernels::coast::PREDICTOR_COAST_STEPS,
         ..settings
     };
     g.bench_function("prediction_x4_lanes_two_body_coast", |b| {

@@ -21,5 +21,6 @@ pub mod setup;
 pub mod simulate;
 pub mod store;
 pub mod study;
+pub mod tune;
 
 pub use aerocap_kernels as kernels;

@@ -185,6 +185,24 @@ pub enum Cmd {
         #[command(flatten)]
         report: ReportArgs,
     },
+    /// Search the law's constants on a Monte Carlo of the scenario's dispersions ->
+    /// DIR/<law>.toml (a [guidance.<law>] table), DIR/search.parquet, DIR/tune.json.
+    Tune {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// The law to tune (its guidance.mode); default: the scenario's.
+        #[arg(long)]
+        law: Option<String>,
+        /// Cases per trial (the evaluation flies as many fresh draws).
+        #[arg(long, default_value_t = 500)]
+        cases: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long)]
+        out: PathBuf,
+        #[command(flatten)]
+        report: ReportArgs,
+    },
     /// Print the column reference of every dataset (docs/datasets.md is this output).
     Datasets,
     /// Throughput: fly N cases spread around the scenario entry, print cases/s.

@@ -6,6 +6,7 @@ mod campaigns;
 mod corridor;
 mod single;
 mod study;
+mod tune;
 
 use aerocap::engine::BatchStats;
 use aerocap::scenario::{self, Scenario};
@@ -98,5 +99,13 @@ pub fn dispatch(cmd: Cmd) -> CliResult {
             resume,
             report,
         } => campaigns::compare(&sc, &modes, cases, seed, &out, batch_cases, resume, report),
+        Cmd::Tune {
+            sc,
+            law,
+            cases,
+            seed,
+            out,
+            report,
+        } => tune::tune(&sc, law.as_deref(), cases, seed, &out, report),
     }
 }

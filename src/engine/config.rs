@@ -71,6 +71,8 @@ pub struct RunConfig {
     pub actuator: BankLimits,
     /// The values setup derived for the law's "auto" keys (None: open loop).
     pub derived: Option<Derived>,
+    /// RK4 steps of the predictors' zonal coast to apoapsis (setup: enough for the target).
+    pub predictor_coast_steps: usize,
 }
 
 impl RunConfig {

@@ -98,6 +98,7 @@ pub(crate) fn guidance_pass<A: DensityModel>(
     let mut pc = PredictorCounters::default();
     let settings = PredictorSettings {
         coast: cfg.coast,
+        coast_steps: cfg.predictor_coast_steps,
         ..law.predictor()
     };
     serve(

@@ -47,6 +47,9 @@ pub struct PredictorSettings {
     pub tiers: StepTiers,
     /// After exit: the run's coast (`sim.coast`), set by the engine, not by a law.
     pub coast: CoastKind,
+    /// RK4 steps of the zonal coast to apoapsis (the run's, set by the engine: setup picks
+    /// them for the target orbit, `crate::setup::coast`).
+    pub coast_steps: usize,
 }
 
 /// Error control of the adaptive predictor: a step is accepted when its estimated local
@@ -158,6 +161,7 @@ impl PredictorTable {
             }),
             tiers,
             coast: CoastKind::Zonal,
+            coast_steps: coast::PREDICTOR_COAST_STEPS,
         }
     }
 }
@@ -539,6 +543,7 @@ pub fn serve<A: DensityModel, T: Copy>(
             }
             coast_batch(
                 &dy.planet,
+                settings.coast_steps,
                 k,
                 &mut coasting,
                 mu,
@@ -638,6 +643,7 @@ pub fn serve<A: DensityModel, T: Copy>(
         if coasting.len() >= k {
             coast_batch(
                 &dy.planet,
+                settings.coast_steps,
                 k,
                 &mut coasting,
                 mu,
@@ -651,8 +657,10 @@ pub fn serve<A: DensityModel, T: Copy>(
 
 /// Coast the waiting exits (up to `k`, one vector), deliver their predictions and queue
 /// the follow-ups. A coast depends only on its own exit state, whatever shares the vector.
+#[allow(clippy::too_many_arguments)]
 fn coast_batch<T: Copy>(
     p: &Planet,
+    steps: usize,
     k: usize,
     coasting: &mut Vec<Coasting<T>>,
     mu: F64v,
@@ -673,7 +681,7 @@ fn coast_batch<T: Copy>(
     };
     let r = col(|c| c.r, [1.0e5, 0.0, 0.0]);
     let v = col(|c| c.v, [0.0, 0.6, 0.0]);
-    let apo = coast::to_apoapsis(p, r, v, coast::PREDICTOR_COAST_STEPS);
+    let apo = coast::to_apoapsis(p, r, v, steps);
     let (_, rp, normal) = exit_orbit(apo.r, apo.v, mu, radius);
     let alt = apo.radius_km - radius;
     for (i, c) in coasting.drain(..n).enumerate() {

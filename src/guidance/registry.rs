@@ -49,6 +49,15 @@ pub struct ReserveSpec {
     pub alternative: Option<(&'static str, f64)>,
 }
 
+/// A constant `aerocap tune` searches, over these candidate values.
+#[derive(Debug, Clone, Copy)]
+pub struct Tunable {
+    pub key: &'static str,
+    pub candidates: &'static [f64],
+    /// For a key that takes words: the word of a candidate value.
+    pub words: Option<fn(f64) -> &'static str>,
+}
+
 /// One registered law.
 pub struct LawEntry {
     /// `guidance.mode` value and the name of its table `[guidance.<name>]`.
@@ -61,6 +70,8 @@ pub struct LawEntry {
     pub derive: DeriveLaw,
     /// The plan bank setup searches for, when its key is "auto".
     pub reserve: Option<ReserveSpec>,
+    /// What `aerocap tune` searches.
+    pub tunable: &'static [Tunable],
 }
 
 /// Every closed-loop law, one line each.

@@ -7,6 +7,7 @@
 
 pub mod case;
 pub mod catalog;
+pub mod coast;
 mod derive;
 mod error;
 pub mod reserve;
@@ -87,9 +88,10 @@ pub(crate) fn open_loop_config(s: &Scenario) -> Result<RunConfig, SetupError> {
     if sigma > 0.0 && !atmosphere.has_envelope() {
         return Err(SetupError::NoEnvelope { sigma });
     }
-    Ok(RunConfig {
+    let mut cfg = RunConfig {
         guidance: None,
         derived: None,
+        predictor_coast_steps: aerocap_kernels::coast::PREDICTOR_COAST_STEPS,
         actuator: BankLimits {
             max_rate_rad_s: s.vehicle.max_bank_rate_deg_s.to_radians(),
             max_accel_rad_s2: s.vehicle.max_bank_accel_deg_s2.to_radians(),
@@ -120,5 +122,7 @@ pub(crate) fn open_loop_config(s: &Scenario) -> Result<RunConfig, SetupError> {
         max_g_load: s.constraints.max_g_load,
         max_heat_flux_w_cm2: s.constraints.max_heat_flux_w_cm2,
         max_heat_load_kj_cm2: s.constraints.max_heat_load_kj_cm2,
-    })
+    };
+    cfg.predictor_coast_steps = coast::predictor_steps(s, &cfg);
+    Ok(cfg)
 }

@@ -158,6 +158,7 @@ fn validation_predictor_matches_the_truth_integration() {
             adaptive: None,
             tiers: StepTiers::NONE, // the fixed step everywhere
             coast: aerocap::scenario::CoastKind::Zonal,
+            coast_steps: aerocap::kernels::coast::PREDICTOR_COAST_STEPS,
         };
         predict_all(&dy, &set, BankLimits::IDEAL, 4, &[job]).0[0]
     };

@@ -104,6 +104,7 @@ fn check_law(law: &str, bound_km: f64) {
         adaptive: None,
         tiers: StepTiers::NONE, // the fixed step everywhere
         coast: aerocap::scenario::CoastKind::Zonal,
+        coast_steps: aerocap::kernels::coast::PREDICTOR_COAST_STEPS,
     };
     let (reference, rc) = predict_all(&dy, &fine, limits, 4, &js);
     let half = PredictorSettings {

@@ -17,7 +17,21 @@ pub use params::{FnpagParams, LateralMode, RULES};
 
 use super::law::{GuidanceLaw, LaneGuidance, LaneStart};
 use super::predictor::PredictorSettings;
-use super::registry::{LawContext, LawEntry, ReserveSide, ReserveSpec};
+use super::registry::{LawContext, LawEntry, ReserveSide, ReserveSpec, Tunable};
+
+/// What `aerocap tune` searches: the plan's two banks.
+const TUNABLE: &[Tunable] = &[
+    Tunable {
+        key: "sigma_d_deg",
+        candidates: &[90.0, 100.0, 110.0, 120.0, 130.0, 140.0, 150.0, 160.0],
+        words: None,
+    },
+    Tunable {
+        key: "sigma0_deg",
+        candidates: &[0.0, 15.0, 30.0],
+        words: None,
+    },
+];
 use crate::scenario::ScenarioError;
 use std::sync::Arc;
 
@@ -27,6 +41,7 @@ pub const LAW: LawEntry = LawEntry {
     defaults_toml: include_str!("../../../data/guidance/fnpag.toml"),
     build,
     derive: derive::derive,
+    tunable: TUNABLE,
     reserve: Some(ReserveSpec {
         key: "sigma_d_deg",
         side: ReserveSide::LiftDown,

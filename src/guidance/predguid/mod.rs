@@ -22,7 +22,30 @@ pub use params::{PredGuidParams, RULES};
 
 use super::law::{GuidanceLaw, LaneGuidance, LaneStart};
 use super::predictor::PredictorSettings;
-use super::registry::{LawContext, LawEntry, ReserveSide, ReserveSpec};
+use super::registry::{LawContext, LawEntry, ReserveSide, ReserveSpec, Tunable};
+
+/// `energy_management` as tune writes it (1 = cruise, 0 = none).
+fn energy_word(v: f64) -> &'static str {
+    if v > 0.5 {
+        "cruise"
+    } else {
+        "none"
+    }
+}
+
+/// What `aerocap tune` searches: the structure, the phase-check plan bank, the corridor.
+const TUNABLE: &[Tunable] = &[
+    Tunable {
+        key: "energy_management",
+        candidates: &[1.0, 0.0],
+        words: Some(energy_word),
+    },
+    Tunable {
+        key: "phase_check_bank_deg",
+        candidates: &[30.0, 40.0, 50.0, 60.0, 70.0, 80.0, 90.0],
+        words: None,
+    },
+];
 use crate::scenario::ScenarioError;
 use std::sync::Arc;
 
@@ -32,6 +55,7 @@ pub const LAW: LawEntry = LawEntry {
     defaults_toml: include_str!("../../../data/guidance/predguid.toml"),
     build,
     derive: derive::derive,
+    tunable: TUNABLE,
     reserve: Some(ReserveSpec {
         key: "phase_check_bank_deg",
         side: ReserveSide::LiftUp,
