@@ -17,6 +17,9 @@ pub struct NominalFacts {
     pub pull_up_altitude_km: Option<f64>,
     /// Time from entry to exit of that flight, s (None: no exit).
     pub lift_up_pass_s: Option<f64>,
+    /// How far that flight's drag after its load last fell below the law's guidance load
+    /// moves the apoapsis, km (the steering a law gives up if it stops there; None: no exit).
+    pub tail_apoapsis_km: Option<f64>,
 }
 
 /// One side of a similarity: a scenario, its nominal atmosphere and its facts.
@@ -103,24 +106,21 @@ pub fn round_altitude(h_km: f64) -> f64 {
 }
 
 /// A prediction horizon scaled from the thesis vehicle's: `reference_s` x the ratio of the
-/// two passes flown at full lift up from their nominal entries (the flight's own
-/// `sim.max_time_s` when this one never exits), never beyond `sim.max_time_s`.
+/// two passes flown at full lift up from their nominal entries (`reference_s` when this one
+/// never exits). A prediction's horizon counts from its own start: it does not follow
+/// `sim.max_time_s`, which only cuts the flight.
 pub fn horizon_s(inp: &DeriveInputs, reference_s: f64) -> (f64, String) {
-    let max = inp.flown.scenario.sim.max_time_s;
     match (inp.flown.facts.lift_up_pass_s, inp.reference.facts.lift_up_pass_s) {
-        (Some(f), Some(r)) => {
-            let h = (reference_s * f / r).min(max);
-            (
-                h,
-                format!(
-                    "the thesis vehicle's {reference_s} s x {:.4} (this pass at full lift up, {f:.0} s, over the thesis vehicle's, {r:.0} s), at most sim.max_time_s",
-                    f / r
-                ),
-            )
-        }
+        (Some(f), Some(r)) => (
+            reference_s * f / r,
+            format!(
+                "the thesis vehicle's {reference_s} s x {:.4} (this pass at full lift up, {f:.0} s, over the thesis vehicle's, {r:.0} s)",
+                f / r
+            ),
+        ),
         _ => (
-            max,
-            "sim.max_time_s (the nominal entry at full lift up does not exit)".to_string(),
+            reference_s,
+            format!("the thesis vehicle's {reference_s} s (the nominal entry at full lift up does not exit)"),
         ),
     }
 }

@@ -22,7 +22,7 @@ pub const MAX_PREDICTOR_COAST_STEPS: usize = 128;
 /// The test exit state: at the interface radius, climbing, on the orbit from a periapsis at
 /// the surface to the target apoapsis (an aerocapture exit orbit dips below the surface:
 /// the thesis's reaches -163 km), in the equator (where the zonal field bends it most).
-fn exit_state(s: &Scenario, cfg: &RunConfig) -> Option<(V3, V3)> {
+pub(crate) fn exit_state(s: &Scenario, cfg: &RunConfig) -> Option<(V3, V3)> {
     let mu = cfg.planet.mu_km3_s2;
     let rp = cfg.planet.radius_km;
     let ra = rp + s.target.apoapsis_altitude_km;

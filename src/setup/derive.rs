@@ -3,7 +3,8 @@
 //! rules, then the plan bank found on the nominal flight ([`super::reserve`]).
 
 use super::{case_from_scenario, open_loop_config, reserve, SetupError};
-use crate::engine::{run_batch, BankProgram, RunConfig};
+use crate::engine::{run_batch, BankProgram, RowSink, RunConfig, SinkHandle, TrajectoryRow, G0_M_S2};
+use crate::orbit::Elements;
 use crate::frames::entry_state;
 use crate::guidance::derived::{Derived, AUTO};
 use crate::guidance::law::GuidanceLaw;
@@ -46,25 +47,70 @@ pub(crate) fn build(
     Ok((entry.build)(table, &ctx)?)
 }
 
-/// The nominal entry's facts: entry speeds, and the lowest altitude of the entry flown open
-/// loop at the bank `lift_up_bank_rad` (None when that flight does not climb back out).
-fn facts(s: &Scenario, cfg: &RunConfig, lift_up_bank_rad: f64) -> NominalFacts {
+/// The drag speed loss of a flight after its load last fell below `g_threshold` (streamed:
+/// memory does not grow with the flight).
+struct TailSink {
+    g_threshold: f64,
+    tail_km_s: f64,
+    last_t_s: f64,
+    last: Option<TrajectoryRow>,
+}
+
+impl RowSink for TailSink {
+    fn write(&mut self, rows: &[TrajectoryRow]) -> Result<(), String> {
+        for r in rows {
+            if r.g_load >= self.g_threshold {
+                self.tail_km_s = 0.0;
+            } else if let Some(p) = &self.last {
+                // Drag = load g0 / sqrt(1 + (L/D)^2); the lift adds no speed loss.
+                self.tail_km_s += p.g_load * G0_M_S2 * 1e-3 * (r.time_s - self.last_t_s);
+            }
+            self.last_t_s = r.time_s;
+            self.last = Some(r.clone());
+        }
+        Ok(())
+    }
+}
+
+/// The nominal entry's facts: entry speeds, and the entry flown open loop at the bank
+/// `lift_up_bank_rad`: its lowest altitude, pass time, and the apoapsis its drag moves after
+/// its load last fell below `g_threshold` (each None when that flight does not climb back out).
+fn facts(s: &Scenario, cfg: &RunConfig, lift_up_bank_rad: f64, g_threshold: f64) -> NominalFacts {
     let e = entry_state(&cfg.planet, &s.entry);
     let omega = DVec3::new(0.0, 0.0, cfg.planet.omega_rad_s);
-    let mut case = case_from_scenario(s, cfg, false);
+    let sink = Arc::new(Mutex::new(TailSink {
+        g_threshold,
+        tail_km_s: 0.0,
+        last_t_s: 0.0,
+        last: None,
+    }));
+    let mut case = case_from_scenario(s, cfg, true);
     case.bank = BankProgram::Constant {
         bank_rad: lift_up_bank_rad,
     };
+    case.trajectory_sink = Some(SinkHandle(sink.clone()));
     let open = RunConfig {
         guidance: None,
         ..cfg.clone()
     };
     let out = run_batch(&open, &[case]).remove(0).summary;
+    // The speed the drag took after the threshold, as apoapsis: d(ra) / dv of the target
+    // orbit at the interface (the test exit state of `super::coast`) x that loss.
+    let tail = sink.lock().ok().and_then(|t| {
+        let (r, v) = super::coast::exit_state(s, cfg)?;
+        let (pos, vel) = (DVec3::from(r.lane(0)), DVec3::from(v.lane(0)));
+        let mu = cfg.planet.mu_km3_s2;
+        let ra = |k: f64| Elements::from_rv(mu, pos, vel * k).apoapsis_radius_km;
+        let dv = 1e-6 * vel.length();
+        let slope = (ra(1.0 + 1e-6)? - ra(1.0 - 1e-6)?) / (2.0 * dv);
+        Some(slope * t.tail_km_s)
+    });
     NominalFacts {
         entry_relative_speed_km_s: (e.v_km_s - omega.cross(e.r_km)).length(),
         entry_inertial_speed_km_s: e.v_km_s.length(),
         pull_up_altitude_km: out.exit_time_s.map(|_| out.min_altitude_km),
         lift_up_pass_s: out.exit_time_s,
+        tail_apoapsis_km: out.exit_time_s.and(tail),
     }
 }
 
@@ -75,20 +121,28 @@ fn derive_all(
     cfg: &RunConfig,
     table: &toml::Table,
 ) -> Result<Derived, SetupError> {
-    // The law's lift-up limit (the same for every value of its "auto" keys).
+    // The law's lift-up limit (the same for every value of its "auto" keys) and the load
+    // its guidance starts at.
     let lift_up = build(entry, s, cfg, table, None)?.bank_limits_rad().0;
+    let g_start = table
+        .get("guidance_min_g_load")
+        .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+        .unwrap_or(0.1);
     let reference = Scenario::default_thesis();
-    let ref_cfg = open_loop_config(&reference)?;
+    let ref_cfg = RunConfig {
+        max_time_s: cfg.max_time_s,
+        ..open_loop_config(&reference)?
+    };
     let inputs = DeriveInputs {
         flown: Side {
             scenario: s,
             atmosphere: &cfg.atmosphere,
-            facts: facts(s, cfg, lift_up),
+            facts: facts(s, cfg, lift_up, g_start),
         },
         reference: Side {
             scenario: &reference,
             atmosphere: &ref_cfg.atmosphere,
-            facts: facts(&reference, &ref_cfg, lift_up),
+            facts: facts(&reference, &ref_cfg, lift_up, g_start),
         },
     };
     let mut derived = (entry.derive)(&inputs);
@@ -134,6 +188,9 @@ fn derive_all(
 /// Derivations already made in this process, by scenario (a derivation flies the nominal
 /// case a dozen times; campaigns, reports and metadata ask for the same scenario's again).
 static CACHE: Mutex<BTreeMap<String, Derived>> = Mutex::new(BTreeMap::new());
+/// The derivation's flights last at least this long, s (every reference pass exits well
+/// within it: Titan's, the longest, in about 2,500 s).
+pub const DERIVATION_MAX_TIME_S: f64 = 20_000.0;
 /// Distinct scenarios kept (a case table may fly many; the cache starts over beyond this).
 const CACHE_SCENARIOS: usize = 256;
 
@@ -150,7 +207,14 @@ pub(crate) fn law(
     let derived = match cached {
         Some(d) => d,
         None => {
-            let d = derive_all(entry, s, cfg, table)?;
+            // The derivation's flights see every pass to its exit, whatever the flight's own
+            // cut (`sim.max_time_s`, `sim.stop_at_exit`): the constants describe the law.
+            let flights = RunConfig {
+                max_time_s: cfg.max_time_s.max(DERIVATION_MAX_TIME_S),
+                stop_at_exit: true,
+                ..cfg.clone()
+            };
+            let d = derive_all(entry, s, &flights, table)?;
             if let Ok(mut c) = CACHE.lock() {
                 if c.len() >= CACHE_SCENARIOS {
                     c.clear();

@@ -76,9 +76,11 @@ fn regression_fnpag_predictive_lateral_ends_in_its_dead_band() {
             corridor.bank_reversals
         );
         assert_eq!(s.outcome, Outcome::TargetMatch, "{name}");
-        // The entry plane is the equator (heading east at latitude 0); 0.05 deg of margin
-        // for the prediction's drift over the last cycles.
-        assert!(inc <= tol_deg + 0.05, "{name}: {inc} deg");
+        // The entry plane is the equator (heading east at latitude 0); 0.1 deg of margin
+        // for the prediction's drift over the last cycles (0.05 before issue 21: at the
+        // derived plan bank, 140 deg, the thesis vehicle ends 0.29 deg off with 6 reversals,
+        // at any predictive period from 2 to 4 s).
+        assert!(inc <= tol_deg + 0.1, "{name}: {inc} deg");
         assert!(
             s.bank_reversals <= 10,
             "{name}: {} reversals",

@@ -48,7 +48,9 @@ fn validation_venus_atmosphere_is_the_venus_gram_table() {
 }
 
 /// Fly a reference scenario closed loop and check it against its pinned (apoapsis km, peak
-/// heat flux W/cm^2, peak g).
+/// heat flux W/cm^2, peak g). Re-pinned (issue 21) with the derived guidance constants (the
+/// setup layer: plan banks from stress cases, predictive lateral logic), the aim at each
+/// corridor's centre, and Uranus's new entry at 28 km/s.
 fn reference_case(name: &str, text: &str, pinned: (f64, f64, f64)) {
     let s = parse_with_overrides(Some(text), &[]).unwrap();
     let out = run(&s, false).summary;
@@ -84,7 +86,7 @@ fn regression_venus_reference_case_captures_with_fnpag() {
     reference_case(
         "Venus",
         VENUS,
-        (1999.7615080419882, 214.7608145650031, 5.307016121553146),
+        (2000.3134969955136, 203.2575917677868, 4.9853975447418835),
     );
 }
 
@@ -106,7 +108,7 @@ fn regression_earth_reference_case_captures_with_fnpag() {
     reference_case(
         "Earth",
         EARTH,
-        (500.488910643865, 123.22830867398915, 2.0067405446003757),
+        (499.7448665560514, 115.12113739257221, 1.7064722113566289),
     );
 }
 
@@ -119,7 +121,7 @@ fn regression_titan_reference_case_captures_with_fnpag() {
     reference_case(
         "Titan",
         TITAN,
-        (1699.752200446762, 33.021131971768554, 2.09014606485922),
+        (1699.983157698146, 33.425958320819355, 2.3158356562384634),
     );
 }
 
@@ -128,7 +130,7 @@ fn regression_uranus_reference_case_captures_with_fnpag() {
     reference_case(
         "Uranus",
         URANUS,
-        (504080.78203507303, 238.21654324748494, 1.0272905304881192),
+        (499883.1302420589, 773.0453441783079, 5.319370676503071),
     );
 }
 
@@ -137,7 +139,7 @@ fn regression_neptune_reference_case_captures_with_fnpag() {
     reference_case(
         "Neptune",
         NEPTUNE,
-        (432801.4206825942, 1163.0632989966462, 5.535631961738561),
+        (430132.9883262204, 1343.0238313197347, 7.516389270505594),
     );
 }
 
@@ -205,6 +207,8 @@ fn validation_profile_weight_flies_the_envelope_profile() {
         let by_weight = aerocap::engine::run_batch(&cfg, &[case]).remove(0).summary;
         let mut s2 = base.clone();
         s2.atmosphere.table_file = titan_with_profile_as_mean(high).display().to_string();
+        // That table has no envelope to disperse (the Titan reference's profile sigma).
+        s2.dispersions.density_profile_sigma = 0.0;
         let direct = run(&s2, false).summary;
         let (a, b) = (
             by_weight.apoapsis_altitude_km.unwrap(),

@@ -76,7 +76,7 @@ fn jobs(states: &[([f64; 3], [f64; 3], f64)]) -> Vec<Job> {
         .collect()
 }
 
-fn check_law(law: &str, bound_km: f64) {
+fn check_law(law: &str, bound_km: f64, rel_bound: f64) {
     let reference_step_s = 0.5;
     let s = scenario(&[
         &format!("guidance.mode={law}"),
@@ -155,7 +155,7 @@ fn check_law(law: &str, bound_km: f64) {
     assert!(compared > 100, "{compared}");
     assert!(ill < compared, "{ill} ill-conditioned, {compared} compared");
     assert!(worst < bound_km, "{law}: {worst} km");
-    assert!(worst_rel < bound_km / 2000.0, "{law}: {worst_rel} relative");
+    assert!(worst_rel < rel_bound, "{law}: {worst_rel} relative");
     assert!(
         same_class as f64 >= 0.99 * js.len() as f64,
         "{same_class} of {}",
@@ -165,7 +165,7 @@ fn check_law(law: &str, bound_km: f64) {
 
 #[test]
 fn validation_predictor_matches_a_fine_fixed_step_predguid() {
-    check_law("predguid", 0.5);
+    check_law("predguid", 0.5, 2.5e-4);
 }
 
 #[test]
@@ -174,7 +174,12 @@ fn validation_predictor_matches_a_fine_fixed_step_fnpag() {
     // COSPAR band boundary at 50 km (a 1.2 % density step, thesis Table 2.2) again and
     // again, where any fixed step is first order: predictions whose 0.5 s reference moves
     // by a quarter of a km when its step is halved are left out (counted in the output).
-    check_law("fnpag", 0.5);
+    // Raised to 0.75 km (issue 21): the closed loop now flies the derived plan bank and the
+    // predictive lateral logic, whose corridor states include long lift-down glides of the
+    // thesis vehicle where the adaptive step's error reaches 0.69 km (5.3e-4 above 2,000 km)
+    // at 3e-6 km/s and does not fall with the tolerance (0.63 km at 1e-6): 1.5 % of the
+    // thesis's 50 km band.
+    check_law("fnpag", 0.75, 6e-4);
 }
 
 #[test]

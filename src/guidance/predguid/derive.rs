@@ -38,6 +38,10 @@ fn lift_per_scale_height(s: &Side, h_km: f64) -> f64 {
     s.scenario.vehicle.lift_to_drag * s.entry_drag_m_s2(h_km) / (s.scale_height_km(h_km) * 1e3)
 }
 
+/// Guidance keeps commanding below its start load on the way out when the drag there can
+/// still move the apoapsis by more than this fraction of the band (1: out of the band).
+pub const TAIL_BAND_FRACTION: f64 = 1.0;
+
 pub fn derive(inp: &DeriveInputs) -> Derived {
     let (f, r) = (&inp.flown, &inp.reference);
     let mut d = Derived::new("predguid");
@@ -104,6 +108,17 @@ pub fn derive(inp: &DeriveInputs) -> Derived {
     for (k, v, why) in density_fit(f) {
         d.insert(k, v, why);
     }
+    let tail = f.facts.tail_apoapsis_km.unwrap_or(0.0);
+    let limit = TAIL_BAND_FRACTION * f.scenario.target.apoapsis_tolerance_km;
+    d.insert(
+        "command_to_exit",
+        if tail.abs() > limit { 1.0 } else { 0.0 },
+        format!(
+            "{}: the drag after the load falls below guidance_min_g_load on the way out moves the apoapsis by {tail:.1} km on the nominal entry at full lift up ({} {TAIL_BAND_FRACTION} of the target band)",
+            if tail.abs() > limit { "1 = command to exit" } else { "0 = stop there (the thesis's figure 3.2)" },
+            if tail.abs() > limit { "more than" } else { "at most" }
+        ),
+    );
     let (h, why) = horizon_s(inp, thesis::PREDICTOR_MAX_TIME_S);
     d.insert("predictor.max_time_s", h, why);
     d

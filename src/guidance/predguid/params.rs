@@ -55,7 +55,7 @@ struct Table {
     bank_max_deg: f64,
     estimation_min_g_load: f64,
     guidance_min_g_load: f64,
-    command_to_exit: bool,
+    command_to_exit: Auto,
     density_filter_gain: f64,
     lift_to_drag_filter_gain: f64,
     density_gradient_sigma_per_km: Auto,
@@ -262,7 +262,7 @@ impl PredGuidParams {
                 planet_radius_km: s.planet.radius_km,
             },
             guidance_min_g_load: g.guidance_min_g_load,
-            command_to_exit: g.command_to_exit,
+            command_to_exit: resolve(g.command_to_exit, "command_to_exit", d, 0.0) > 0.0,
             cruise,
             cruise_altitude_km,
             energy_natural_frequency_rad_s: resolve(
