@@ -17,6 +17,8 @@ mod fnpag_modes;
 mod inputs;
 #[path = "suite/lanes.rs"]
 mod lanes;
+#[path = "suite/missions.rs"]
+mod missions;
 #[path = "suite/navigation.rs"]
 mod navigation;
 #[path = "suite/planets.rs"]
