@@ -33,6 +33,8 @@ mod validation_acceptance;
 mod validation_budget;
 #[path = "suite/validation_coast.rs"]
 mod validation_coast;
+#[path = "suite/validation_dispersed.rs"]
+mod validation_dispersed;
 #[path = "suite/validation_dynamics.rs"]
 mod validation_dynamics;
 #[path = "suite/validation_frames.rs"]

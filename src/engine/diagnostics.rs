@@ -81,7 +81,8 @@ impl GuidanceDiagnostics {
         if acts && m >= limits_rad.1 - AT_LIMIT_TOLERANCE_RAD {
             self.saturated_lift_down_s += truth.period_s;
         }
-        let rel = |est: f64, truth: f64| (truth > 0.0 && est.is_finite()).then(|| est / truth - 1.0);
+        let rel =
+            |est: f64, truth: f64| (truth > 0.0 && est.is_finite()).then(|| est / truth - 1.0);
         let rho = rel(tel.density_bias, truth.drag_factor);
         let ld = rel(tel.lift_to_drag, truth.lift_to_drag);
         self.density_factor_error_last = rho;
@@ -135,7 +136,10 @@ pub struct CaseDiagnostics {
 }
 
 impl CaseDiagnostics {
-    pub(crate) fn new(g: Option<&GuidanceDiagnostics>, p: Option<&PerturbationDiagnostics>) -> Self {
+    pub(crate) fn new(
+        g: Option<&GuidanceDiagnostics>,
+        p: Option<&PerturbationDiagnostics>,
+    ) -> Self {
         let pert = p.and_then(PerturbationDiagnostics::summary);
         CaseDiagnostics {
             guidance_start_time_s: g.and_then(|g| g.guidance_start_time_s),

@@ -139,7 +139,12 @@ pub(crate) fn guidance_pass<A: DensityModel>(
             }
             if let Some(d) = s.diag.as_mut() {
                 let truth = pass_truth(&g.lanes, lane, nav, s.nominal_beta_kg_m2, period_s);
-                d.pass(&truth, cmd.map(|c| c.bank_rad), limits, &guidance.telemetry());
+                d.pass(
+                    &truth,
+                    cmd.map(|c| c.bank_rad),
+                    limits,
+                    &guidance.telemetry(),
+                );
             }
         }
     }

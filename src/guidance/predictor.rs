@@ -459,7 +459,11 @@ impl Lanes {
         );
         put(&mut self.p.lift_to_drag, lane, m.lift_to_drag);
         put(&mut self.p.density_scale, lane, m.density_scale);
-        put(&mut self.p.density_gradient_per_km, lane, m.density_gradient_per_km);
+        put(
+            &mut self.p.density_gradient_per_km,
+            lane,
+            m.density_gradient_per_km,
+        );
         put(&mut self.t, lane, 0.0);
         put(&mut self.h, lane, step_s);
         put(&mut self.k_valid, lane, 0.0);

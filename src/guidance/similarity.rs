@@ -172,7 +172,11 @@ pub fn density_fit(f: &Side) -> Vec<(&'static str, f64, String)> {
         ),
         (
             "density_noise_sigma",
-            if gm { d.density_gm_sigma } else { DENSITY_NOISE_FLOOR },
+            if gm {
+                d.density_gm_sigma
+            } else {
+                DENSITY_NOISE_FLOOR
+            },
             if gm {
                 "dispersions.density_gm_sigma".to_string()
             } else {
@@ -181,7 +185,11 @@ pub fn density_fit(f: &Side) -> Vec<(&'static str, f64, String)> {
         ),
         (
             "density_noise_length_km",
-            if gm { d.density_gm_correlation_length_km } else { DENSITY_NOISE_LENGTH_FLOOR_KM },
+            if gm {
+                d.density_gm_correlation_length_km
+            } else {
+                DENSITY_NOISE_LENGTH_FLOOR_KM
+            },
             if gm {
                 "dispersions.density_gm_correlation_length_km".to_string()
             } else {

@@ -47,4 +47,3 @@ pub fn case_from_scenario(s: &Scenario, cfg: &RunConfig, record: bool) -> CaseSp
         density_step: None,
     }
 }
-

@@ -24,8 +24,8 @@ struct BandFile {
 
 /// The thesis COSPAR model with the given interface altitude.
 pub fn cospar_thesis(interface_altitude_km: f64) -> Result<Cospar, SetupError> {
-    let f: CosparFile = toml::from_str(COSPAR_THESIS_TOML)
-        .map_err(|e| SetupError::CosparData(e.to_string()))?;
+    let f: CosparFile =
+        toml::from_str(COSPAR_THESIS_TOML).map_err(|e| SetupError::CosparData(e.to_string()))?;
     let bands = f
         .band
         .into_iter()
@@ -179,4 +179,3 @@ pub fn read_table_text(path: &str) -> Result<String, String> {
         .map_or_else(|| std::fs::read_to_string(path), Ok)
         .map_err(|e| e.to_string())
 }
-

@@ -55,7 +55,8 @@ pub fn predictor_steps(s: &Scenario, cfg: &RunConfig) -> usize {
     let reference = apoapsis_km(cfg, r, v, REFERENCE_COAST_STEPS);
     let tol = COAST_BAND_FRACTION * s.target.apoapsis_tolerance_km;
     let mut steps = PREDICTOR_COAST_STEPS;
-    while steps < MAX_PREDICTOR_COAST_STEPS && (apoapsis_km(cfg, r, v, steps) - reference).abs() > tol
+    while steps < MAX_PREDICTOR_COAST_STEPS
+        && (apoapsis_km(cfg, r, v, steps) - reference).abs() > tol
     {
         steps *= 2;
     }

@@ -3,13 +3,15 @@
 //! rules, then the plan bank found on the nominal flight ([`super::reserve`]).
 
 use super::{case_from_scenario, open_loop_config, reserve, SetupError};
-use crate::engine::{run_batch, BankProgram, RowSink, RunConfig, SinkHandle, TrajectoryRow, G0_M_S2};
-use crate::orbit::Elements;
+use crate::engine::{
+    run_batch, BankProgram, RowSink, RunConfig, SinkHandle, TrajectoryRow, G0_M_S2,
+};
 use crate::frames::entry_state;
 use crate::guidance::derived::{Derived, AUTO};
 use crate::guidance::law::GuidanceLaw;
 use crate::guidance::registry::{self, LawContext, LawEntry};
 use crate::guidance::similarity::{DeriveInputs, NominalFacts, Side};
+use crate::orbit::Elements;
 use crate::scenario::{Scenario, ScenarioError};
 use glam::DVec3;
 use std::collections::BTreeMap;

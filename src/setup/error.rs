@@ -1,5 +1,5 @@
-use aerocap_kernels::AtmosphereError;
 use crate::scenario::ScenarioError;
+use aerocap_kernels::AtmosphereError;
 use thiserror::Error;
 
 /// Why a validated scenario could not be turned into a run.

@@ -33,7 +33,9 @@ pub fn run_config(s: &Scenario) -> Result<RunConfig, SetupError> {
 
 /// The values derived for the "auto" keys of the law `s` flies (None: open loop), with
 /// their rules: what `aerocap scenario` prints and datasets store (`aerocap.derived`).
-pub fn derived_constants(s: &Scenario) -> Result<Option<crate::guidance::derived::Derived>, SetupError> {
+pub fn derived_constants(
+    s: &Scenario,
+) -> Result<Option<crate::guidance::derived::Derived>, SetupError> {
     Ok(run_config(s)?.derived)
 }
 

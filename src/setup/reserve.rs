@@ -25,11 +25,11 @@ use super::SetupError;
 use crate::engine::{
     run_batch, CaseSpec, DensityStep, Outcome, RowSink, RunConfig, SinkHandle, TrajectoryRow,
 };
-use std::sync::{Arc, Mutex};
 use crate::guidance::derived::Derived;
 use crate::guidance::registry::{LawEntry, ReserveSide, ReserveSpec};
 use crate::scenario::{DistributionKind, Scenario};
 use aerocap_kernels::DensityModel;
+use std::sync::{Arc, Mutex};
 
 /// The scan's step, deg.
 pub const SCAN_STEP_DEG: f64 = 5.0;
@@ -37,12 +37,18 @@ pub const SCAN_STEP_DEG: f64 = 5.0;
 /// stresses are one dispersion at a time, a Monte Carlo case combines them; near full lift
 /// down the edge can be a cliff (the thesis vehicle's apoapsis jumps by 27,000 km between
 /// 145.9 and 146.0 deg), and with a law's cycles the pass / fail pattern can be striped.
-pub const EDGE_BACKOFF_DEG: f64 = SCAN_STEP_DEG;
+/// Two scan steps: one step back left 0.4 % of the thesis vehicle's FNPAG Monte Carlo cases
+/// saturated at full lift down (docs/guidance.md).
+pub const EDGE_BACKOFF_DEG: f64 = 2.0 * SCAN_STEP_DEG;
 /// Stress levels are taken at this many sigmas (a uniform dispersion at its half-width).
 pub const SIGMAS: f64 = 3.0;
 /// The second density step falls where the exit leg's dynamic pressure has fallen to this
 /// fraction of the switch's.
 pub const LATER_Q_FRACTION: f64 = 0.5;
+/// A stress case still in the atmosphere this many times the nominal case's pass has
+/// failed (a time limit, whatever it would do later): its flight stops there. Every
+/// 3-sigma stress of the reference set exits within 1.6 times its nominal pass.
+pub const STRESS_PASS_FACTOR: f64 = 3.0;
 
 /// The error of the density the estimator measures at a point of the exit leg as a forecast
 /// of the rest of it (path `leg_path_km` ahead, from altitude `h0_km`), at [`SIGMAS`], in
@@ -188,7 +194,10 @@ fn stresses(
         for sign in [-1.0, 1.0] {
             let mut t = s.clone();
             apply(&mut t, sign * dx);
-            out.push((format!("{name} {:+}", sign * dx), case_from_scenario(&t, cfg, false)));
+            out.push((
+                format!("{name} {:+}", sign * dx),
+                case_from_scenario(&t, cfg, false),
+            ));
         }
     };
     let fpa = level(
@@ -197,7 +206,9 @@ fn stresses(
         d.flight_path_angle_half_width_deg,
     );
     if fpa > 0.0 {
-        entry("flight-path angle (deg)", fpa, &|t, x| t.entry.flight_path_angle_deg += x);
+        entry("flight-path angle (deg)", fpa, &|t, x| {
+            t.entry.flight_path_angle_deg += x
+        });
     }
     let speed = level(
         d.entry_speed_distribution,
@@ -206,7 +217,10 @@ fn stresses(
     );
     if speed > 0.0 {
         entry("entry speed (km/s)", speed, &|t, x| {
-            for v in [&mut t.entry.inertial_speed_km_s, &mut t.entry.relative_speed_km_s] {
+            for v in [
+                &mut t.entry.inertial_speed_km_s,
+                &mut t.entry.relative_speed_km_s,
+            ] {
                 if let Some(v) = v.as_mut() {
                     *v += x;
                 }
@@ -216,7 +230,11 @@ fn stresses(
     let factors = [
         (
             "density bias",
-            level(d.density_bias_distribution, d.density_bias_sigma, d.density_bias_half_width),
+            level(
+                d.density_bias_distribution,
+                d.density_bias_sigma,
+                d.density_bias_half_width,
+            ),
         ),
         (
             "L/D",
@@ -296,7 +314,12 @@ pub(crate) fn check(
     let rows = leg_rows(s, &cfg, t);
     let cases = stresses(s, &cfg, &rows, t);
     let specs: Vec<CaseSpec> = cases.iter().map(|(_, c)| c.clone()).collect();
-    let outs = run_batch(&cfg, &specs);
+    let pass_s = out.summary.exit_time_s.unwrap_or(cfg.max_time_s);
+    let stress_cfg = RunConfig {
+        max_time_s: cfg.max_time_s.min(STRESS_PASS_FACTOR * pass_s),
+        ..cfg.clone()
+    };
+    let outs = run_batch(&stress_cfg, &specs);
     let mut v = Verdict {
         matched: 0,
         cases: cases.len(),
@@ -317,7 +340,14 @@ pub(crate) fn check(
         }
     }
     if std::env::var_os("AEROCAP_DEBUG_RESERVE").is_some() {
-        eprintln!("{} = {x_deg}: {v:?}", spec.key);
+        let longest = outs
+            .iter()
+            .map(|o| o.summary.final_time_s)
+            .fold(0.0, f64::max);
+        eprintln!(
+            "{} = {x_deg}: {v:?}, nominal pass {pass_s:.0} s, longest stress {longest:.0} s",
+            spec.key
+        );
     }
     Ok(v)
 }
@@ -347,7 +377,10 @@ pub fn search(
     for k in 0..=n {
         let x = (far + towards * SCAN_STEP_DEG * k as f64).clamp(a.min(b), a.max(b));
         let v = c(x)?;
-        if best.as_ref().is_none_or(|(_, bv)| v.matched * bv.cases > bv.matched * v.cases) {
+        if best
+            .as_ref()
+            .is_none_or(|(_, bv)| v.matched * bv.cases > bv.matched * v.cases)
+        {
             best = Some((x, v.clone()));
         }
         if v.passes() && first_fail.is_none() {
@@ -378,7 +411,7 @@ pub fn search(
         );
         return Ok((good, text, good_v));
     };
-    // One step back from the last bank that passed before the first that failed.
+    // Back from the last bank that passed before the first that failed.
     let x = (good - towards * EDGE_BACKOFF_DEG).clamp(a.min(b), a.max(b));
     // The bank backed off to passed the scan (it lies between the far end and `good`).
     let verdict = good_v.clone();

@@ -10,7 +10,7 @@
 pub mod output;
 
 use crate::guidance::registry::{self, Tunable};
-use crate::montecarlo::{MemoryCampaign, McStats, Shard};
+use crate::montecarlo::{McStats, MemoryCampaign, Shard};
 use crate::scenario::{apply_override, Scenario, ScenarioError};
 use std::collections::BTreeMap;
 
@@ -101,7 +101,11 @@ fn better(a: &McStats, b: &McStats) -> bool {
 }
 
 /// The starting values: what setup derived (or the explicit value) for every tunable key.
-fn start_values(s: &Scenario, law: &str, tunable: &[Tunable]) -> Result<BTreeMap<String, f64>, TuneError> {
+fn start_values(
+    s: &Scenario,
+    law: &str,
+    tunable: &[Tunable],
+) -> Result<BTreeMap<String, f64>, TuneError> {
     let derived = crate::setup::derived_constants(s).map_err(|e| {
         TuneError::Scenario(ScenarioError::Type {
             field: "scenario".into(),
@@ -169,8 +173,16 @@ pub fn tune(
         }
     }
     let evaluation_seed = seed.wrapping_add(EVALUATION_SEED_OFFSET);
-    let evaluation_derived = fly(&with_values(s, &law, &derived, tunable)?, cases, evaluation_seed)?;
-    let evaluation_tuned = fly(&with_values(s, &law, &best_values, tunable)?, cases, evaluation_seed)?;
+    let evaluation_derived = fly(
+        &with_values(s, &law, &derived, tunable)?,
+        cases,
+        evaluation_seed,
+    )?;
+    let evaluation_tuned = fly(
+        &with_values(s, &law, &best_values, tunable)?,
+        cases,
+        evaluation_seed,
+    )?;
     Ok(TuneResult {
         law,
         cases,

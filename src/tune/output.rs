@@ -2,7 +2,7 @@
 //! scenario can include), `DIR/search.parquet` (one row per trial) and `DIR/tune.json` (the
 //! result with both evaluations), each written atomically.
 
-use super::{TuneResult, Trial};
+use super::{Trial, TuneResult};
 use crate::guidance::registry::{self, Tunable};
 use crate::output::{write_parquet_atomic, write_text_atomic, Column, OutputError};
 use std::path::Path;
@@ -78,7 +78,11 @@ pub fn write(dir: &Path, r: &TuneResult, metadata: &[(String, String)]) -> Resul
     })?;
     let tunable = registry::find(&r.law).map_or(&[][..], |e| e.tunable);
     write_text_atomic(&dir.join(format!("{}.toml", r.law)), &law_toml(r))?;
-    write_parquet_atomic(&dir.join("search.parquet"), search_columns(r, tunable), metadata)?;
+    write_parquet_atomic(
+        &dir.join("search.parquet"),
+        search_columns(r, tunable),
+        metadata,
+    )?;
     let json = serde_json::to_string_pretty(r).unwrap_or_default();
     write_text_atomic(&dir.join("tune.json"), &json)
 }

@@ -131,7 +131,10 @@ fn validation_null_rules_hold_for_every_end_state() {
         // Diagnostics (docs/datasets.md "Null rules"): no Gauss-Markov perturbation in a
         // single case; the guidance columns are null for open loop, the start time and the
         // estimator errors until the first command, the last prediction until the first one.
-        want.extend(["density_perturbation_mean", "density_perturbation_at_peak_q"]);
+        want.extend([
+            "density_perturbation_mean",
+            "density_perturbation_at_peak_q",
+        ]);
         let open_loop = ["hyperbolic", "crash", "crash after an exit"].contains(name);
         for col in &aerocap::schema::DIAGNOSTIC_COLUMNS[..8] {
             let null = match *col {
@@ -140,7 +143,9 @@ fn validation_null_rules_hold_for_every_end_state() {
                 "saturated_lift_up_s" | "saturated_lift_down_s" => false,
                 // A non-finite truth (the failed case's NaN ballistic coefficient) has no
                 // density-factor error.
-                "density_factor_error_peak_q" | "density_factor_error_exit" if *name == "failed" => {
+                "density_factor_error_peak_q" | "density_factor_error_exit"
+                    if *name == "failed" =>
+                {
                     true
                 }
                 _ => s.diagnostics.guidance_start_time_s.is_none(),

@@ -119,16 +119,21 @@ pub fn generate(seed: u64, n: usize) -> (Vec<Mission>, Vec<String>) {
         let beta = rng.log_uniform(50.0, 1000.0);
         let v = rng.uniform(v_lo, v_hi);
         let apo_draw = rng.log_uniform(200.0, 20_000.0);
-        let mut s = parse_with_overrides(Some(base), &sets(planet, ld, beta, v, 1.0, 1.0, 1.0))
-            .expect("base scenario");
+        let reference = parse_with_overrides(Some(base), &[]).expect("base scenario");
         let (apo, peri) = if planet == "mars" {
             (apo_draw, apo_draw.min(400.0))
         } else {
-            (s.target.apoapsis_altitude_km, s.target.periapsis_altitude_km)
+            (
+                reference.target.apoapsis_altitude_km,
+                reference.target.periapsis_altitude_km,
+            )
         };
+        let s = parse_with_overrides(Some(base), &sets(planet, ld, beta, v, 1.0, 1.0, 1.0))
+            .expect("base scenario");
         let band = band_km(s.planet.mu_km3_s2, s.planet.radius_km, peri, apo);
-        let name = format!("{planet} L/D {ld:.2} beta {beta:.0} {v:.2} km/s -> {apo:.0} km +-{band:.0}");
-        s = parse_with_overrides(Some(base), &sets(planet, ld, beta, v, apo, peri, band))
+        let name =
+            format!("{planet} L/D {ld:.2} beta {beta:.0} {v:.2} km/s -> {apo:.0} km +-{band:.0}");
+        let mut s = parse_with_overrides(Some(base), &sets(planet, ld, beta, v, apo, peri, band))
             .expect("mission scenario");
         let t = theoretical(&s, &[v], -89.0, -0.5, 0.001)
             .expect("corridor")
@@ -157,11 +162,13 @@ pub fn generate(seed: u64, n: usize) -> (Vec<Mission>, Vec<String>) {
 
 /// One law on one mission: the sweep (matches, cases, isolated misses) and the Monte Carlo
 /// (target-match rate, crashes + hyperbolic exits, delta-V p50 / p99).
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct Flown {
     pub sweep_matches: usize,
     pub sweep_cases: usize,
     pub isolated: usize,
+    /// The sweep's misses: (flight-path angle deg, outcome, apoapsis altitude km).
+    pub sweep_misses: Vec<(f64, &'static str, Option<f64>)>,
     pub mc_rate: f64,
     pub mc_fatal: usize,
     pub dv_p50: f64,
@@ -183,9 +190,23 @@ pub fn fly(m: &Mission, law: &str, mc_cases: u64) -> Flown {
             case_from_scenario(&c, &cfg, false)
         })
         .collect();
-    let ok: Vec<bool> = run_batch(&cfg, &cases)
+    let outs = run_batch(&cfg, &cases);
+    let ok: Vec<bool> = outs
         .iter()
         .map(|o| o.summary.outcome == Outcome::TargetMatch)
+        .collect();
+    let sweep_misses = outs
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !ok[*i])
+        .map(|(i, o)| {
+            let fpa = a + 0.05 * i as f64;
+            (
+                fpa,
+                o.summary.outcome.as_str(),
+                o.summary.apoapsis_altitude_km,
+            )
+        })
         .collect();
     let isolated = (1..n.saturating_sub(1))
         .filter(|&i| !ok[i] && ok[i - 1] && ok[i + 1])
@@ -195,11 +216,15 @@ pub fn fly(m: &Mission, law: &str, mc_cases: u64) -> Flown {
     while c.step().expect("part") {}
     let (_, st) = c.finish().expect("stats");
     let fatal = st.outcome_counts.get("crash").copied().unwrap_or(0)
-        + st.failure_signatures.get("hyperbolic").copied().unwrap_or(0);
+        + st.failure_signatures
+            .get("hyperbolic")
+            .copied()
+            .unwrap_or(0);
     Flown {
         sweep_matches: ok.iter().filter(|&&x| x).count(),
         sweep_cases: n,
         isolated,
+        sweep_misses,
         mc_rate: st.target_match_rate,
         mc_fatal: fatal,
         dv_p50: st.dv_total_m_s.p50.unwrap_or(f64::NAN),
@@ -210,25 +235,32 @@ pub fn fly(m: &Mission, law: &str, mc_cases: u64) -> Flown {
 /// Fly `missions` with both laws; print the table row of each; the failures.
 fn accept(missions: &[Mission], mc_cases: u64) -> Vec<String> {
     let mut failures = vec![];
-    println!("| mission | corridor (deg) | law | sweep | isolated | Monte Carlo | delta-V p50 / p99 (m/s) |\n|---|---|---|---|---|---|---|");
+    println!("| mission | corridor (deg) | law | sweep | isolated | sweep misses (deg) | Monte Carlo | crashes + hyperbolic | delta-V p50 / p99 (m/s) |\n|---|---|---|---|---|---|---|---|---|");
     for m in missions {
         for law in ["predguid", "fnpag"] {
             let f = fly(m, law, mc_cases);
             let sweep = f.sweep_matches as f64 / f.sweep_cases as f64;
+            let misses: Vec<String> = f
+                .sweep_misses
+                .iter()
+                .map(|(fpa, o, a)| format!("{fpa:.2} {o} {:.0}", a.unwrap_or(f64::NAN)))
+                .collect();
             println!(
-                "| {} | {:.2} .. {:.2} | {law} | {:.1} % of {} | {} | {:.2} % of {mc_cases} | {:.0} / {:.0} |",
+                "| {} | {:.2} .. {:.2} | {law} | {:.1} % of {} | {} | {} | {:.2} % of {mc_cases} | {} | {:.0} / {:.0} |",
                 m.name,
                 m.corridor.0,
                 m.corridor.1,
                 100.0 * sweep,
                 f.sweep_cases,
                 f.isolated,
+                misses.join(", "),
                 100.0 * f.mc_rate,
+                f.mc_fatal,
                 f.dv_p50,
                 f.dv_p99
             );
-            if sweep < 0.98 || f.isolated > 0 || f.mc_rate < 0.99 {
-                failures.push(format!("{} / {law}: {f:?}", m.name));
+            if sweep < 0.98 || f.isolated > 0 || f.mc_rate < 0.99 || f.mc_fatal > 0 {
+                failures.push(format!("{} / {law}", m.name));
             }
         }
     }
@@ -256,11 +288,19 @@ fn validation_missions_subset() {
 #[ignore = "the full acceptance set: minutes; its table is in docs/guidance.md"]
 fn validation_missions_full() {
     let (kept, rejected) = generate(SEED, MISSIONS);
-    println!("{} missions kept, {} infeasible:", kept.len(), rejected.len());
+    println!(
+        "{} missions kept, {} infeasible:",
+        kept.len(),
+        rejected.len()
+    );
     for r in &rejected {
         println!("  infeasible: {r}");
     }
     let failures = accept(&kept, 1000);
     assert_eq!(kept.len(), MISSIONS);
-    assert!(failures.is_empty(), "{} failures: {failures:#?}", failures.len());
+    assert!(
+        failures.is_empty(),
+        "{} failures: {failures:#?}",
+        failures.len()
+    );
 }

@@ -252,9 +252,7 @@ fn validation_profile_weights_are_normal_within_the_envelope() {
 fn cli_profile_dispersion_without_an_envelope_is_rejected() {
     // Mars's COSPAR model has no envelope: the run config names the key and says why.
     let s = scenario(&["dispersions.density_profile_sigma=0.2"]);
-    let e = aerocap::setup::run_config(&s)
-        .unwrap_err()
-        .to_string();
+    let e = aerocap::setup::run_config(&s).unwrap_err().to_string();
     assert!(
         e.contains("dispersions.density_profile_sigma") && e.contains("density_low_kg_m3"),
         "{e}"

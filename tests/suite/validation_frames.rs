@@ -98,9 +98,7 @@ fn validation_table_atmosphere_through_the_engine() {
     let b = run(&table, false).summary.apoapsis_altitude_km.unwrap();
     assert!((a - b).abs() < 0.5, "analytic {a} km vs table {b} km");
     std::fs::write(&path, "altitude_km,density_kg_m3\n0,0.0156\n10,x\n").unwrap();
-    let e = aerocap::setup::run_config(&table)
-        .unwrap_err()
-        .to_string();
+    let e = aerocap::setup::run_config(&table).unwrap_err().to_string();
     assert!(
         e.contains("atmosphere.table_file") && e.contains("data row 2"),
         "{e}"

@@ -133,9 +133,7 @@ fn cli_bad_wind_tables_are_rejected_naming_the_key() {
         ("/nonexistent/wind.csv", "atmosphere.wind_table_file"),
     ] {
         let s = scenario(&[&format!("atmosphere.wind_table_file={file}")]);
-        let e = aerocap::setup::run_config(&s)
-            .unwrap_err()
-            .to_string();
+        let e = aerocap::setup::run_config(&s).unwrap_err().to_string();
         assert!(
             e.contains("atmosphere.wind_table_file") && e.contains(expect),
             "{e}"

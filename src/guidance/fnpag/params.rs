@@ -226,7 +226,8 @@ impl FnpagParams {
             },
             guidance_min_g_load: g.guidance_min_g_load,
             sigma0_rad: g.sigma0_deg.to_radians(),
-            sigma_d_rad: resolve(g.sigma_d_deg, "sigma_d_deg", d, reference::SIGMA_D_DEG).to_radians(),
+            sigma_d_rad: resolve(g.sigma_d_deg, "sigma_d_deg", d, reference::SIGMA_D_DEG)
+                .to_radians(),
             minimum_dv: g.targeting_mode == 2,
             switch_bracket_fraction: g.switch_bracket_fraction,
             switch_time_tolerance_s: g.switch_time_tolerance_s,
@@ -243,12 +244,22 @@ impl FnpagParams {
             bank_min_rad: g.bank_min_deg.to_radians(),
             bank_max_rad: g.bank_max_deg.to_radians(),
             lateral_mode: g.lateral_mode,
-            lateral_margin: resolve(g.lateral_margin, "lateral_margin", d, reference::LATERAL_MARGIN),
+            lateral_margin: resolve(
+                g.lateral_margin,
+                "lateral_margin",
+                d,
+                reference::LATERAL_MARGIN,
+            ),
             lateral_inclination_tolerance_rad: g.lateral_inclination_tolerance_deg.to_radians(),
             predictive_lateral_period_s: g.predictive_lateral_period_s,
             predictor: g.predictor.settings(
                 ctx.atmosphere,
-                resolve(g.predictor.max_time_s, "predictor.max_time_s", d, reference::PREDICTOR_MAX_TIME_S),
+                resolve(
+                    g.predictor.max_time_s,
+                    "predictor.max_time_s",
+                    d,
+                    reference::PREDICTOR_MAX_TIME_S,
+                ),
             ),
             target_apoapsis_altitude_km: s.target.apoapsis_altitude_km,
             target_periapsis_altitude_km: s.target.periapsis_altitude_km,
@@ -258,5 +269,3 @@ impl FnpagParams {
         })
     }
 }
-
-

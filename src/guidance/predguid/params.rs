@@ -298,9 +298,19 @@ impl PredGuidParams {
             capture_march_cos_step: g.capture_march_cos_step,
             predictor: g.predictor.settings(
                 ctx.atmosphere,
-                resolve(g.predictor.max_time_s, "predictor.max_time_s", d, thesis::PREDICTOR_MAX_TIME_S),
+                resolve(
+                    g.predictor.max_time_s,
+                    "predictor.max_time_s",
+                    d,
+                    thesis::PREDICTOR_MAX_TIME_S,
+                ),
             ),
-            lateral_margin: resolve(g.lateral_margin, "lateral_margin", d, thesis::LATERAL_MARGIN),
+            lateral_margin: resolve(
+                g.lateral_margin,
+                "lateral_margin",
+                d,
+                thesis::LATERAL_MARGIN,
+            ),
             actuator_limited: s.vehicle.max_bank_rate_deg_s > 0.0
                 || s.vehicle.max_bank_accel_deg_s2 > 0.0,
             target_apoapsis_altitude_km: s.target.apoapsis_altitude_km,
