@@ -46,8 +46,9 @@ pub const SIGMAS: f64 = 3.0;
 /// fraction of the switch's.
 pub const LATER_Q_FRACTION: f64 = 0.5;
 /// A stress case still in the atmosphere this many times the nominal case's pass has
-/// failed (a time limit, whatever it would do later): its flight stops there. Every
-/// 3-sigma stress of the reference set exits within 1.6 times its nominal pass.
+/// failed (a time limit, whatever it would do later): its flight stops there. The 3-sigma
+/// stresses of Titan's FNPAG exit within 1.13 times its nominal pass
+/// (`AEROCAP_DEBUG_RESERVE=1` prints both).
 pub const STRESS_PASS_FACTOR: f64 = 3.0;
 
 /// The error of the density the estimator measures at a point of the exit leg as a forecast

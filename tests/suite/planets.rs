@@ -49,8 +49,9 @@ fn validation_venus_atmosphere_is_the_venus_gram_table() {
 
 /// Fly a reference scenario closed loop and check it against its pinned (apoapsis km, peak
 /// heat flux W/cm^2, peak g). Re-pinned (issue 21) with the derived guidance constants (the
-/// setup layer: plan banks from stress cases, predictive lateral logic), the aim at each
-/// corridor's centre, and Uranus's new entry at 28 km/s.
+/// setup layer: plan banks from stress cases, two scan steps back from their edge; the
+/// predictive lateral logic), the aim at each corridor's centre, and Uranus's new entry at
+/// 28 km/s.
 fn reference_case(name: &str, text: &str, pinned: (f64, f64, f64)) {
     let s = parse_with_overrides(Some(text), &[]).unwrap();
     let out = run(&s, false).summary;
@@ -86,7 +87,7 @@ fn regression_venus_reference_case_captures_with_fnpag() {
     reference_case(
         "Venus",
         VENUS,
-        (2000.3134969955136, 203.2575917677868, 4.9853975447418835),
+        (2001.936698559678, 205.67358859956795, 5.269685172559916),
     );
 }
 
@@ -108,7 +109,7 @@ fn regression_earth_reference_case_captures_with_fnpag() {
     reference_case(
         "Earth",
         EARTH,
-        (499.7448665560514, 115.12113739257221, 1.7064722113566289),
+        (499.6945093039676, 115.12113739257221, 1.7066325599585432),
     );
 }
 
@@ -139,7 +140,7 @@ fn regression_neptune_reference_case_captures_with_fnpag() {
     reference_case(
         "Neptune",
         NEPTUNE,
-        (430132.9883262204, 1343.0238313197347, 7.516389270505594),
+        (430116.7666581069, 1343.0238313197347, 7.516389270505594),
     );
 }
 
