@@ -32,7 +32,7 @@ pub(crate) fn exit_state(s: &Scenario, cfg: &RunConfig) -> Option<(V3, V3)> {
     let v2 = mu * (2.0 / ri - 1.0 / a);
     let vt = h / ri;
     let vr2 = v2 - vt * vt;
-    if !(vr2 > 0.0) {
+    if vr2.is_nan() || vr2 <= 0.0 {
         return None;
     }
     Some((V3::splat([ri, 0.0, 0.0]), V3::splat([vr2.sqrt(), vt, 0.0])))

@@ -120,7 +120,7 @@ impl Estimator {
             .map_or(0.0, |t0| (nav.t_s - t0) * nav.v_rel.length());
         self.last_t_s = Some(nav.t_s);
         self.altitude_km = h;
-        if k.density_gradient_sigma_per_km <= 0.0 || !(ratio > 0.0) || ds <= 0.0 {
+        if k.density_gradient_sigma_per_km <= 0.0 || ratio.is_nan() || ratio <= 0.0 || ds <= 0.0 {
             return;
         }
         let w = ds / k.density_noise_length_km.max(1e-9);
