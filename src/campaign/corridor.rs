@@ -9,7 +9,7 @@
 //! - The theoretical corridor within the limits: its steep end moved to where the
 //!   full-lift-up trajectory stops breaking the g-load, heat-flux or heat-load limit.
 
-use super::grid::{set_speed, GridPoint};
+use super::grid::GridPoint;
 use crate::engine::{run_batch, Outcome, RunConfig, Summary};
 use crate::scenario::{Scenario, ScenarioError, MODE_CONSTANT_BANK};
 use crate::simulate::case_from_scenario;
@@ -145,7 +145,7 @@ pub fn theoretical(
             .zip(fpas)
             .map(|(&(v, b, _), &g)| {
                 let mut c = base.clone();
-                set_speed(&mut c, v);
+                c.entry.set_speed_km_s(v);
                 c.entry.flight_path_angle_deg = g;
                 c.guidance.constant_bank_deg = b;
                 crate::scenario::validate(&c)?;

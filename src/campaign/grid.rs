@@ -124,7 +124,7 @@ pub fn speed_fpa_grid(
     for &v in speeds {
         for &g in fpas {
             let mut c = s.clone();
-            set_speed(&mut c, v);
+            c.entry.set_speed_km_s(v);
             c.entry.flight_path_angle_deg = g;
             validate(&c)?;
             cases.push(case_from_scenario(&c, cfg, false));
@@ -135,20 +135,4 @@ pub fn speed_fpa_grid(
         }
     }
     Ok((pts, cases))
-}
-
-/// The entry speed of whichever convention the scenario uses.
-pub fn entry_speed(s: &Scenario) -> f64 {
-    match s.entry.frame {
-        crate::scenario::EntryFrame::Relative => s.entry.relative_speed_km_s.unwrap_or(f64::NAN),
-        _ => s.entry.inertial_speed_km_s.unwrap_or(f64::NAN),
-    }
-}
-
-/// Set the entry speed of whichever convention the scenario uses.
-pub fn set_speed(s: &mut Scenario, v: f64) {
-    match s.entry.frame {
-        crate::scenario::EntryFrame::Relative => s.entry.relative_speed_km_s = Some(v),
-        _ => s.entry.inertial_speed_km_s = Some(v),
-    }
 }

@@ -101,8 +101,8 @@ pub fn draw_case(
         x[i] = sample_within(&mut rng, *dist, d.truncation_sigmas, &ranges[i]);
     }
     let mut c = s.clone();
-    let v0 = crate::campaign::grid::entry_speed(s);
-    crate::campaign::grid::set_speed(&mut c, v0 + x[0]);
+    let v0 = s.entry.speed_km_s();
+    c.entry.set_speed_km_s(v0 + x[0]);
     c.entry.flight_path_angle_deg += x[1];
     c.entry.heading_deg += x[2];
     c.entry.latitude_deg += x[3];

@@ -34,7 +34,7 @@ impl PhysicalRange {
 /// Per parameter, in `DispersionsCfg::parameters` order.
 pub fn physical_ranges(s: &Scenario) -> [PhysicalRange; 8] {
     let e = &s.entry;
-    let speed = crate::campaign::grid::entry_speed(s);
+    let speed = s.entry.speed_km_s();
     let ld = s.vehicle.lift_to_drag;
     let inf = f64::INFINITY;
     let r = |nominal, lo, hi, what| PhysicalRange {

@@ -212,6 +212,25 @@ pub struct Entry {
     pub longitude_deg: f64,
 }
 
+impl Entry {
+    /// The entry speed of the convention the scenario flies (`relative_speed_km_s` in the
+    /// relative frame, `inertial_speed_km_s` otherwise); NaN when that key is unset.
+    pub fn speed_km_s(&self) -> f64 {
+        match self.frame {
+            EntryFrame::Relative => self.relative_speed_km_s.unwrap_or(f64::NAN),
+            _ => self.inertial_speed_km_s.unwrap_or(f64::NAN),
+        }
+    }
+
+    /// Set the entry speed of the convention the scenario flies.
+    pub fn set_speed_km_s(&mut self, speed_km_s: f64) {
+        match self.frame {
+            EntryFrame::Relative => self.relative_speed_km_s = Some(speed_km_s),
+            _ => self.inertial_speed_km_s = Some(speed_km_s),
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlanetCfg {

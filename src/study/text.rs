@@ -27,7 +27,7 @@ pub fn describe_scenario(s: &Scenario) -> String {
     };
     format!(
         "{which}: {:.3} km/s, {} deg ({frame}), L/D {}, beta {} kg/m^2, guidance {}, {actuator}",
-        crate::campaign::grid::entry_speed(s),
+        s.entry.speed_km_s(),
         s.entry.flight_path_angle_deg,
         v.lift_to_drag,
         v.ballistic_coefficient_kg_m2,

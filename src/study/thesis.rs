@@ -244,7 +244,7 @@ fn configurations(
     let _ = writeln!(
         rep.md,
         "## Five configurations at {:.2} km/s, {} deg (thesis 4.3)\n",
-        crate::campaign::grid::entry_speed(base),
+        base.entry.speed_km_s(),
         e.flight_path_angle_deg
     );
     let by = |f: &dyn Fn(&Summary) -> f64, unit: &str, d: usize| -> String {

@@ -29,7 +29,7 @@ fn vehicle(name: &str, law: &str) -> Scenario {
 }
 
 fn speed(s: &Scenario) -> f64 {
-    aerocap::campaign::grid::entry_speed(s)
+    s.entry.speed_km_s()
 }
 
 /// (fraction matched, isolated misses, swept cases, corridor) of the acceptance sweep.
