@@ -1,8 +1,8 @@
 //! The lane width of this build: `AEROCAP_LANES=8` (default, `wide::f64x8`) or `4`
 //! (`wide::f64x4`). At the default target (x86-64-v3, `.cargo/config.toml`) an f64x8 is two
 //! AVX2 registers: the out-of-order core overlaps the two halves' square roots, divisions
-//! and exponentials, which bound the equations of motion. Measured on a 2-core Xeon (README
-//! "Performance"): 8 lanes give 5-10 % more Monte Carlo cases per CPU-second than 4 at
+//! and exponentials, which bound the equations of motion. Measured on a 2-core Xeon
+//! (docs/performance.md, "Lane width"): 8 lanes give 5-10 % more Monte Carlo cases per CPU-second than 4 at
 //! x86-64-v3; on AVX-512 (`target-cpu=native`), where an f64x8 is one register, they were
 //! no faster than 4. Lanes never mix: a case's bits are the same at either width and either
 //! target (checked on 3,000 Monte Carlo cases).

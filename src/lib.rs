@@ -1,8 +1,9 @@
 //! aerocap: a lockstep struct-of-arrays aerocapture engine.
 //!
-//! Data flow: scenario TOML -> [`scenario::Scenario`] (validated) -> [`engine::RunConfig`] +
-//! [`engine::CaseSpec`]s -> [`engine::run_batch`] (lane groups of `wide::f64x4` kernels from
-//! `aerocap-kernels`, rayon over groups) -> [`engine::Summary`] per case (+ optional
+//! Data flow: scenario TOML -> [`scenario::Scenario`] (validated) -> [`setup`] (derived
+//! guidance constants, the law) -> [`engine::RunConfig`] + [`engine::CaseSpec`]s ->
+//! [`engine::run_batch`] (lane groups of `aerocap_kernels::F64v` kernels, `wide::f64x8` by
+//! default, from `aerocap-kernels`, rayon over groups) -> [`engine::Summary`] per case (+ optional
 //! trajectory) -> JSON / Parquet ([`output`]). See ARCHITECTURE.md.
 
 pub mod budget;
