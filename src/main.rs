@@ -7,6 +7,11 @@ use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    restore_sigpipe();
+    if let Err(e) = check_utf8_args() {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
     let args = cli::args::Cli::parse();
     match cli::dispatch(args.cmd) {
         Ok(()) => ExitCode::SUCCESS,
@@ -15,4 +20,30 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+/// Rust ignores SIGPIPE, so a write to a closed pipe (`aerocap scenario | head -3`) fails
+/// and `println!` panics. A command-line tool conventionally dies of the signal instead
+/// (the shell reports 141), as `cat` and `yes` do. Results are files written atomically
+/// before anything is printed, so nothing computed is lost.
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first in `main`, before any thread exists; SIG_DFL is a valid handler.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
+/// Every argument must be UTF-8 (paths and values are recorded in manifests and metadata,
+/// which are UTF-8): the first one that is not is named, not a panic.
+fn check_utf8_args() -> Result<(), String> {
+    for (i, a) in std::env::args_os().enumerate().skip(1) {
+        if a.to_str().is_none() {
+            return Err(format!(
+                "argument {i} ({}) is not valid UTF-8: aerocap takes UTF-8 paths and values",
+                a.to_string_lossy()
+            ));
+        }
+    }
+    Ok(())
 }

@@ -7,6 +7,8 @@ mod campaign_integrity;
 mod campaigns;
 #[path = "suite/cli.rs"]
 mod cli;
+#[path = "suite/cli_edges.rs"]
+mod cli_edges;
 #[path = "suite/common.rs"]
 mod common;
 #[path = "suite/end_states.rs"]

@@ -75,11 +75,24 @@ pub fn compare(
             modes.join(",")
         )));
     }
-    let mut laws = vec![];
-    for mode in modes {
+    // Every mode is checked before any flies: a bad or repeated name costs nothing.
+    let mut scenarios = Vec::with_capacity(modes.len());
+    for (i, mode) in modes.iter().enumerate() {
+        if let Some(j) = modes[..i].iter().position(|m| m == mode) {
+            return Err(CampaignError::Input(format!(
+                "--modes = {}: \"{mode}\" is named twice (positions {} and {}); each law flies once",
+                modes.join(","),
+                j + 1,
+                i + 1
+            )));
+        }
         let mut sm = s.clone();
         sm.guidance.mode = mode.clone();
         crate::scenario::validate(&sm)?;
+        scenarios.push(sm);
+    }
+    let mut laws = vec![];
+    for (mode, sm) in modes.iter().zip(scenarios) {
         let mut om = o.clone();
         om.out = o.out.join(mode);
         let r = run(&sm, &om)?;

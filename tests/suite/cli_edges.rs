@@ -1,0 +1,227 @@
+//! The binary at the edges of its environment (issue 23, "No panic at the edges"): a reader
+//! that closed its end of the pipe, and arguments that are not UTF-8.
+
+use super::common::tmpdir;
+use std::os::unix::ffi::OsStrExt;
+use std::os::unix::process::ExitStatusExt;
+use std::process::{Command, Stdio};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_aerocap"))
+}
+
+/// Run `args` with stdout a pipe whose reading end is closed before the command starts
+/// writing: every write fails with EPIPE. Returns (exit status, stderr).
+fn with_closed_stdout(args: &[String]) -> (std::process::ExitStatus, String) {
+    let mut child = bin()
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn aerocap");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("wait");
+    (
+        out.status,
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn s(v: &[&str]) -> Vec<String> {
+    v.iter().map(|x| x.to_string()).collect()
+}
+
+/// Every command, stdout closed: no panic; the process ends by SIGPIPE (the shell's 141), as
+/// `cat` does, or succeeds; the files a campaign wrote before printing are complete.
+#[test]
+fn cli_every_command_with_stdout_closed() {
+    let d = tmpdir("closed-stdout");
+    std::fs::create_dir_all(&d).unwrap();
+    let p = |name: &str| d.join(name).to_string_lossy().into_owned();
+    let table = d.join("cases.csv");
+    std::fs::write(&table, "entry.flight_path_angle_deg\n-15.0\n-14.5\n").unwrap();
+    // Two shards to merge (stdout kept open here).
+    for k in 0..2 {
+        let st = bin()
+            .args(["montecarlo", "--cases", "8", "--seed", "3", "--quiet"])
+            .args([
+                "--shard",
+                &format!("{k}/2"),
+                "--out",
+                &p(&format!("shard{k}")),
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            st.status.success(),
+            "{}",
+            String::from_utf8_lossy(&st.stderr)
+        );
+    }
+    let commands: Vec<(Vec<String>, Option<String>)> = vec![
+        (s(&["scenario"]), None),
+        (s(&["scenario", "--raw"]), None),
+        (s(&["simulate"]), None),
+        (s(&["simulate", "--json"]), None),
+        (s(&["budget"]), None),
+        (s(&["budget", "--json"]), None),
+        (s(&["datasets"]), None),
+        (s(&["throughput", "--cases", "16"]), None),
+        (
+            s(&[
+                "corridor",
+                "--speeds",
+                "6:6:1",
+                "--fpas",
+                "-15:-14:1",
+                "--quiet",
+                "--out",
+                &p("corridor"),
+            ]),
+            Some(p("corridor/corridor.parquet")),
+        ),
+        (
+            s(&[
+                "montecarlo",
+                "--cases",
+                "8",
+                "--seed",
+                "1",
+                "--quiet",
+                "--out",
+                &p("mc"),
+            ]),
+            Some(p("mc/summary.json")),
+        ),
+        (
+            s(&[
+                "montecarlo",
+                "--cases",
+                "8",
+                "--seed",
+                "1",
+                "--quiet",
+                "--json",
+                "--out",
+                &p("mcj"),
+            ]),
+            Some(p("mcj/summary.json")),
+        ),
+        (
+            s(&[
+                "run",
+                "--cases",
+                &table.to_string_lossy(),
+                "--quiet",
+                "--out",
+                &p("run"),
+            ]),
+            Some(p("run/cases.parquet")),
+        ),
+        (
+            s(&[
+                "merge",
+                "--quiet",
+                "--out",
+                &p("merged"),
+                &p("shard0"),
+                &p("shard1"),
+            ]),
+            Some(p("merged/summary.json")),
+        ),
+        (
+            s(&[
+                "compare",
+                "--modes",
+                "predguid,fnpag",
+                "--cases",
+                "8",
+                "--seed",
+                "1",
+                "--quiet",
+                "--out",
+                &p("cmp"),
+            ]),
+            Some(p("cmp/compare.json")),
+        ),
+        (
+            s(&[
+                "tune",
+                "--law",
+                "predguid",
+                "--cases",
+                "8",
+                "--seed",
+                "1",
+                "--quiet",
+                "--out",
+                &p("tune"),
+            ]),
+            Some(p("tune/tune.json")),
+        ),
+        (
+            s(&["study", "thesis", "--out", &p("study")]),
+            Some(p("study/report.md")),
+        ),
+    ];
+    for (args, written) in commands {
+        let (status, err) = with_closed_stdout(&args);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(
+            status.success() || status.signal() == Some(libc::SIGPIPE),
+            "{args:?}: {status:?} {err}"
+        );
+        if let Some(f) = written {
+            assert!(std::path::Path::new(&f).is_file(), "{args:?}: {f} missing");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A non-UTF-8 argument is one named error line and exit 2, not a panic.
+#[test]
+fn cli_non_utf8_argument_is_a_named_error() {
+    let bad = std::ffi::OsStr::from_bytes(b"/tmp/aerocap-\xff");
+    let o = bin()
+        .args(["montecarlo", "--cases", "2", "--out"])
+        .arg(bad)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("argument 5") && err.contains("not valid UTF-8"),
+        "{err}"
+    );
+}
+
+/// `compare` checks every mode before it flies any (issue 23: `--modes fnpag,nonsense` flew
+/// every FNPAG case first): a bad or a repeated mode is exit 2 and no campaign directory.
+#[test]
+fn cli_compare_checks_every_mode_before_flying() {
+    let d = tmpdir("compare-modes");
+    for (modes, says) in [
+        ("fnpag,nonsense", "nonsense"),
+        ("predguid,predguid", "named twice"),
+    ] {
+        let o = bin()
+            .args([
+                "compare", "--modes", modes, "--cases", "50", "--seed", "1", "--quiet",
+            ])
+            .arg("--out")
+            .arg(&d)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{modes}: {err}");
+        assert!(err.contains(says), "{modes}: {err}");
+        let first = modes.split(',').next().unwrap();
+        assert!(
+            !d.join(first).exists(),
+            "{modes}: {first} flew before the check"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
