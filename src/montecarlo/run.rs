@@ -8,7 +8,8 @@ use super::error::CampaignError;
 use crate::engine::RunConfig;
 use crate::output::{standard_metadata, Column, ProgressMode, BUILD_COMMIT};
 use crate::scenario::Scenario;
-use crate::store::{scenario_sha256, Identity};
+use crate::store::{scenario_sha256, sha256_file, sha256_hex, Identity, InputFile};
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -93,8 +94,34 @@ pub fn campaign_metadata(s: &Scenario, o: &McOptions) -> Vec<(String, String)> {
 }
 
 /// The identity recorded in a Monte Carlo directory's manifest.
-pub fn identity(s: &Scenario, o: &McOptions) -> Identity {
-    Identity {
+/// Every file `s` reads, by content (the campaign identity's `input_files`): the density
+/// and wind tables (a `builtin:` table by the hash of its embedded text).
+pub fn input_files(s: &Scenario) -> Result<BTreeMap<String, InputFile>, CampaignError> {
+    let mut files = BTreeMap::new();
+    for (key, path) in [
+        ("atmosphere.table_file", &s.atmosphere.table_file),
+        ("atmosphere.wind_table_file", &s.atmosphere.wind_table_file),
+    ] {
+        if path.is_empty() {
+            continue;
+        }
+        let sha256 = match crate::setup::catalog::builtin_table(path) {
+            Some(text) => sha256_hex(text.as_bytes()),
+            None => sha256_file(std::path::Path::new(path))?,
+        };
+        files.insert(
+            key.to_string(),
+            InputFile {
+                path: path.clone(),
+                sha256,
+            },
+        );
+    }
+    Ok(files)
+}
+
+pub fn identity(s: &Scenario, o: &McOptions) -> Result<Identity, CampaignError> {
+    Ok(Identity {
         kind: "montecarlo".into(),
         seed: o.seed,
         cases: o.cases,
@@ -106,7 +133,8 @@ pub fn identity(s: &Scenario, o: &McOptions) -> Identity {
         histories: o.histories.label(),
         aerocap_version: env!("CARGO_PKG_VERSION").into(),
         build_commit: BUILD_COMMIT.into(),
-    }
+        input_files: input_files(s)?,
+    })
 }
 
 pub fn run(s: &Scenario, o: &McOptions) -> Result<CampaignReport, CampaignError> {
@@ -137,5 +165,5 @@ pub fn run(s: &Scenario, o: &McOptions) -> Result<CampaignReport, CampaignError>
         stop_after_parts: o.stop_after_parts,
         label: "montecarlo".into(),
     };
-    run_campaign(s, &src, identity(s, o), campaign_metadata(s, o), &opts)
+    run_campaign(s, &src, identity(s, o)?, campaign_metadata(s, o), &opts)
 }

@@ -484,6 +484,7 @@ pub fn run_table(base: &Scenario, o: &TableOptions) -> Result<CampaignReport, Ca
         histories: o.histories.label(),
         aerocap_version: env!("CARGO_PKG_VERSION").into(),
         build_commit: BUILD_COMMIT.into(),
+        input_files: super::run::input_files(base)?,
     };
     let mut md = standard_metadata(&base.to_toml(), &o.command_line);
     md.push(("aerocap.case_table".into(), o.file.display().to_string()));

@@ -38,10 +38,12 @@ const CAMPAIGN: &str = "\
 - `manifest.json`, written before any result: `format`, `identity` (`kind`, `seed`, `cases`,
   `shard_index`, `shard_count`, `batch_cases`, `scenario_sha256` (of the scenario TOML with the
   execution settings `sim.threads` and `sim.lanes_per_group` zeroed: they change no result),
-  `input_sha256` (the case table's, `run` only), `histories`, `aerocap_version`, `build_commit`),
-  `command_line`, `scenario_toml`, `complete`, and once complete `outputs` (file -> SHA-256).
-  `--resume` refuses any identity field that differs, naming it; a finished campaign whose
-  outputs no longer match their hashes is refused.
+  `input_sha256` (the case table's, `run` only), `histories`, `aerocap_version`, `build_commit`,
+  `input_files`: every file the scenario reads by content, scenario key -> `path`, `sha256`;
+  a `builtin:` table by the hash of its embedded text), `command_line`, `scenario_toml`,
+  `complete`, and once complete `outputs` (file -> SHA-256). `--resume` and `merge` refuse any
+  identity field that differs, naming it (a changed input file with both hashes); a finished
+  campaign whose outputs no longer match their hashes is refused.
 - `.aerocap.lock` while a process writes (host, pid, start time, command); a second writer
   exits 2 naming it. A lock whose process is gone on this host is stale and taken over.
 - `parts/part-NNNNNN.parquet` + `.json` sidecar (campaign id, case-id range, case count,

@@ -31,6 +31,19 @@ pub struct Identity {
     pub histories: String,
     pub aerocap_version: String,
     pub build_commit: String,
+    /// Every file the scenario reads, by content: scenario key -> path and SHA-256 (a
+    /// `builtin:` table by name and the hash of its embedded text). A file edited between
+    /// the parts of a campaign, or between its shards, is another campaign.
+    #[serde(default)]
+    pub input_files: BTreeMap<String, InputFile>,
+}
+
+/// A file a scenario reads: where, and what it held.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InputFile {
+    pub path: String,
+    pub sha256: String,
 }
 
 impl Identity {
@@ -48,6 +61,9 @@ impl Identity {
                 stored: format!("{}/{}", self.shard_index, self.shard_count),
                 requested: format!("{}/{}", requested.shard_index, requested.shard_count),
             });
+        }
+        if let Some(e) = input_file_difference(&self.input_files, &requested.input_files) {
+            return Some(e);
         }
         let a = serde_json::to_value(self).ok()?;
         let b = serde_json::to_value(requested).ok()?;
@@ -73,6 +89,27 @@ impl Identity {
         }
         None
     }
+}
+
+/// The first scenario key whose file differs (content, path, or present in one only),
+/// named with both hashes.
+fn input_file_difference(
+    stored: &BTreeMap<String, InputFile>,
+    requested: &BTreeMap<String, InputFile>,
+) -> Option<StoreError> {
+    let show = |f: Option<&InputFile>| match f {
+        Some(f) => format!("{} sha256 {}", f.path, f.sha256),
+        None => "no file".to_string(),
+    };
+    let keys: std::collections::BTreeSet<&String> = stored.keys().chain(requested.keys()).collect();
+    keys.into_iter().find_map(|k| {
+        let (a, b) = (stored.get(k), requested.get(k));
+        (a != b).then(|| StoreError::Mismatch {
+            field: format!("{k} (the file's content)"),
+            stored: show(a),
+            requested: show(b),
+        })
+    })
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -13,7 +13,7 @@ mod temp;
 pub use error::StoreError;
 pub use hash::{scenario_sha256, sha256_file, sha256_hex};
 pub use lock::DirLock;
-pub use manifest::{Identity, Manifest, MANIFEST_FILE};
+pub use manifest::{Identity, InputFile, Manifest, MANIFEST_FILE};
 pub use parts::{
     histories_path, part_path, sidecar_path, verify_part, write_sidecar, PartCheck, PartSidecar,
 };

@@ -372,3 +372,48 @@ fn regression_dataset_columns_are_the_schema() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Issue 23, finding 1: a campaign is identified by the content of the files its scenario
+/// reads, not their paths. A wind table edited after 2 parts: `--resume` refuses, naming the
+/// key and both hashes; shards flown with different contents of one path do not merge.
+#[test]
+fn regression_resume_and_merge_refuse_a_changed_input_file() {
+    let d = tmpdir("mc-input-file");
+    std::fs::create_dir_all(&d).unwrap();
+    let wind = d.join("wind.csv");
+    let write_wind = |east: f64| {
+        std::fs::write(
+            &wind,
+            format!("altitude_km,east_m_s,north_m_s\n0,{east},0\n200,{east},0\n"),
+        )
+        .unwrap()
+    };
+    write_wind(10.0);
+    let s = scenario(&[&format!("atmosphere.wind_table_file={}", wind.display())]);
+    let run_dir = d.join("run");
+    let mut o = opts(&run_dir, 120, Shard::WHOLE);
+    o.stop_after_parts = Some(2);
+    let first = montecarlo::run(&s, &o).unwrap();
+    assert!(!first.complete);
+    write_wind(20.0);
+    o.stop_after_parts = None;
+    o.resume = true;
+    let e = montecarlo::run(&s, &o).unwrap_err().to_string();
+    assert!(
+        e.contains("atmosphere.wind_table_file") && e.matches("sha256").count() == 2,
+        "{e}"
+    );
+    // Two shards of one campaign, the table edited between them.
+    let shard = |k: u64, east: f64| {
+        write_wind(east);
+        let sd = d.join(format!("shard{k}"));
+        montecarlo::run(&s, &opts(&sd, 40, Shard { index: k, count: 2 })).unwrap();
+        sd
+    };
+    let (a, b) = (shard(0, 10.0), shard(1, 20.0));
+    let e = montecarlo::merge(&d.join("merged"), &[a, b], "test")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("atmosphere.wind_table_file"), "{e}");
+    let _ = std::fs::remove_dir_all(&d);
+}
