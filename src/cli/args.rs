@@ -159,6 +159,10 @@ pub enum Cmd {
         /// The shard directories (every shard K/M of one campaign, each finished).
         #[arg(required = true)]
         shards: Vec<PathBuf>,
+        /// Replace aerocap's files of another campaign in --out (nothing else is touched). The
+        /// same merge finished is left alone; interrupted, it is redone.
+        #[arg(long)]
+        overwrite: bool,
         #[command(flatten)]
         report: ReportArgs,
     },

@@ -123,10 +123,21 @@ pub fn run_cases(
     print_campaign("run", &r, report)
 }
 
-pub fn merge(out: &Path, shards: &[PathBuf], report: ReportArgs) -> CliResult {
-    let r = montecarlo::merge(out, shards, &command_line()).map_err(|e| e.to_string())?;
+pub fn merge(out: &Path, shards: &[PathBuf], overwrite: bool, report: ReportArgs) -> CliResult {
+    let r =
+        montecarlo::merge(out, shards, &command_line(), overwrite).map_err(|e| e.to_string())?;
     if report.json {
         return print_json(&r);
+    }
+    if r.already_complete {
+        println!(
+            "{}: this merge of {} shards, {} cases, finished already; verified and left alone: target match {:.2} %",
+            r.out.display(),
+            r.shards,
+            r.cases,
+            100.0 * r.stats.target_match_rate
+        );
+        return Ok(());
     }
     println!(
         "merged {} shards, {} cases, in {:.2} s: target match {:.2} %; wrote {}/cases.parquet, summary.json",

@@ -87,8 +87,9 @@ pub fn dispatch(cmd: Cmd) -> CliResult {
         Cmd::Merge {
             out,
             shards,
+            overwrite,
             report,
-        } => campaigns::merge(&out, &shards, report),
+        } => campaigns::merge(&out, &shards, overwrite, report),
         Cmd::Compare {
             sc,
             modes,

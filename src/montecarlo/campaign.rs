@@ -206,7 +206,7 @@ pub const OUTPUT_FILES: [&str; 3] = ["cases.parquet", "summary.json", "histories
 const PLOT_STEMS: [&str; 3] = ["dv_cdf", "apoapsis_hist", "fpa_vs_apoapsis"];
 
 /// Remove aerocap's own files of an earlier campaign (manifest, outputs, plots, parts).
-fn remove_own_files(dir: &Path) {
+pub(super) fn remove_own_files(dir: &Path) {
     let mut names: Vec<String> = OUTPUT_FILES.iter().map(|s| s.to_string()).collect();
     names.push(MANIFEST_FILE.into());
     for stem in PLOT_STEMS {
@@ -312,7 +312,7 @@ fn open_dir(
 }
 
 /// A finished campaign's published files are still the ones it wrote.
-fn verify_outputs(dir: &Path, m: &Manifest) -> Result<(), CampaignError> {
+pub(super) fn verify_outputs(dir: &Path, m: &Manifest) -> Result<(), CampaignError> {
     for (name, hash) in &m.outputs {
         let p = dir.join(name);
         if &sha256_file(&p)? != hash {
@@ -494,6 +494,13 @@ fn publish(
     Ok(cases
         .finish(Some(dir))?
         .expect("a cases dataset has statistics"))
+}
+
+/// A finished campaign's statistics, from its `summary.json`.
+pub(super) fn read_summary(dir: &Path) -> Result<McStats, CampaignError> {
+    let p = dir.join("summary.json");
+    let text = std::fs::read_to_string(&p).map_err(|e| CampaignError::io(&p, e))?;
+    serde_json::from_str(&text).map_err(|e| CampaignError::io(&p, e))
 }
 
 pub fn write_summary(dir: &Path, stats: &McStats) -> Result<(), CampaignError> {

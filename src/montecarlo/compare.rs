@@ -3,6 +3,7 @@
 //! only, so case k is the same vehicle and atmosphere under every law and the differences
 //! are paired: per case, law B minus law A.
 
+use super::campaign::read_summary;
 use super::error::CampaignError;
 use super::run::{run, McOptions};
 use super::stats::{McStats, Percentiles};
@@ -42,12 +43,6 @@ pub struct CompareReport {
 }
 
 /// The statistics of a finished campaign directory.
-fn read_summary(dir: &Path) -> Result<McStats, CampaignError> {
-    let p = dir.join("summary.json");
-    let text = std::fs::read_to_string(&p).map_err(|e| CampaignError::io(&p, e))?;
-    serde_json::from_str(&text).map_err(|e| CampaignError::io(&p, e))
-}
-
 /// Per case id: (captured, delta-V, heat load) from a campaign's cases.parquet.
 fn per_case(dir: &Path) -> Result<Vec<(bool, f64, f64)>, CampaignError> {
     let cols = read_f64_columns(

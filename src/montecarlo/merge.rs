@@ -4,13 +4,17 @@
 //! case id in order, `histories.parquet`, and `summary.json` computed by the same code from
 //! the same rows in the same order, hence equal to the one-machine run's.
 
-use super::campaign::{write_summary, Shard, OUTPUT_FILES};
+use super::campaign::{
+    read_summary, remove_own_files, verify_outputs, write_summary, Shard, OUTPUT_FILES,
+};
 use super::error::CampaignError;
 use super::publish::Publisher;
 use super::stats::McStats;
 use crate::output::BUILD_COMMIT;
 use crate::scenario::parse_with_overrides;
-use crate::store::{sha256_file, DirLock, Identity, Manifest, StoreError};
+use crate::store::{
+    remove_stale_temporaries, sha256_file, DirLock, Identity, Manifest, StoreError,
+};
 use arrow::compute::interleave_record_batch;
 use arrow::record_batch::RecordBatch;
 use parquet::arrow::arrow_reader::{ParquetRecordBatchReader, ParquetRecordBatchReaderBuilder};
@@ -25,6 +29,8 @@ pub struct MergeReport {
     pub cases: u64,
     pub stats: McStats,
     pub wall_s: f64,
+    /// `out` held this merge finished already: verified and left alone.
+    pub already_complete: bool,
 }
 
 fn open(path: &Path) -> Result<ParquetRecordBatchReader, CampaignError> {
@@ -228,10 +234,64 @@ fn merge_histories(dirs: &[(PathBuf, Manifest)], out: &mut Publisher) -> Result<
     Ok(())
 }
 
+/// What `out` holds before a merge writes into it.
+enum OutState {
+    /// Nothing of a campaign (or an interrupted run of this same merge): write it.
+    Write,
+    /// This merge, finished and intact.
+    Done,
+}
+
+/// Check `out` for the merge of `identity`: the same merge finished is left alone, the same
+/// merge interrupted is redone (its stale temporaries removed), anything else is refused
+/// unless `overwrite` (which removes aerocap's files only).
+fn check_out(out: &Path, identity: &Identity, overwrite: bool) -> Result<OutState, CampaignError> {
+    remove_stale_temporaries(out);
+    if overwrite {
+        remove_own_files(out);
+    }
+    let refuse = |what: String| {
+        CampaignError::Input(format!(
+            "{}: holds {what}; merge into another --out, or replace aerocap's files there with --overwrite",
+            out.display()
+        ))
+    };
+    match Manifest::read(out)? {
+        Some(m) => match m.identity.first_difference(identity) {
+            None if m.complete => {
+                verify_outputs(out, &m)?;
+                Ok(OutState::Done)
+            }
+            None => Ok(OutState::Write),
+            Some(diff) => Err(refuse(format!(
+                "another campaign ({})",
+                mismatch_text(diff)
+            ))),
+        },
+        None if OUTPUT_FILES.iter().any(|f| out.join(f).exists()) => {
+            Err(refuse("datasets without a manifest".into()))
+        }
+        None => Ok(OutState::Write),
+    }
+}
+
+/// A mismatch in merge's words (the store's message speaks of --resume).
+fn mismatch_text(e: StoreError) -> String {
+    match e {
+        StoreError::Mismatch {
+            field,
+            stored,
+            requested,
+        } => format!("{field}: {stored} there, {requested} in these shards"),
+        other => other.to_string(),
+    }
+}
+
 pub fn merge(
     out: &Path,
     shard_dirs: &[PathBuf],
     command_line: &str,
+    overwrite: bool,
 ) -> Result<MergeReport, CampaignError> {
     let start = Instant::now();
     let dirs = check_shards(shard_dirs)?;
@@ -239,33 +299,40 @@ pub fn merge(
     identity.shard_index = 0;
     identity.shard_count = 1;
     identity.build_commit = BUILD_COMMIT.into();
+    std::fs::create_dir_all(out).map_err(|e| CampaignError::io(out, e))?;
     let lock = DirLock::acquire(out, command_line)?;
-    if let Some(m) = Manifest::read(out)? {
-        return Err(StoreError::Exists {
-            path: out.display().to_string(),
-            what: format!(
-                "a {} campaign of {} cases",
-                m.identity.kind, m.identity.cases
-            ),
-        }
-        .into());
+    let report = |stats, already_complete| MergeReport {
+        out: out.to_path_buf(),
+        shards: dirs.len() as u64,
+        cases: identity.cases,
+        stats,
+        wall_s: start.elapsed().as_secs_f64(),
+        already_complete,
+    };
+    if let OutState::Done = check_out(out, &identity, overwrite)? {
+        return Ok(report(read_summary(out)?, true));
     }
-    if OUTPUT_FILES.iter().any(|f| out.join(f).exists()) {
-        return Err(StoreError::Exists {
-            path: out.display().to_string(),
-            what: "datasets without a manifest".into(),
-        }
-        .into());
-    }
+    let stats = write_merged(out, &dirs, &identity, command_line)?;
+    drop(lock);
+    Ok(report(stats, false))
+}
+
+/// The merged datasets, summary and manifest (complete last).
+fn write_merged(
+    out: &Path,
+    dirs: &[(PathBuf, Manifest)],
+    identity: &Identity,
+    command_line: &str,
+) -> Result<McStats, CampaignError> {
     let scenario_toml = dirs[0].1.scenario_toml.clone();
     let s = parse_with_overrides(Some(&scenario_toml), &[])?;
     let mut manifest = Manifest::new(identity.clone(), command_line, &scenario_toml);
     manifest.write(out)?;
     let md = merged_metadata(
         &dirs[0].0.join("cases.parquet"),
-        &identity,
+        identity,
         command_line,
-        &dirs,
+        dirs,
     )?;
     let total = identity.cases;
     let target = (
@@ -281,7 +348,7 @@ pub fn merge(
         target,
         false,
     );
-    interleave_cases(&dirs, total, identity.batch_cases.max(1), &mut cases)?;
+    interleave_cases(dirs, total, identity.batch_cases.max(1), &mut cases)?;
     let stats = cases
         .finish(Some(out))?
         .expect("a cases dataset has statistics");
@@ -293,7 +360,7 @@ pub fn merge(
         target,
         true,
     );
-    merge_histories(&dirs, &mut hist)?;
+    merge_histories(dirs, &mut hist)?;
     hist.finish(None)?;
     write_summary(out, &stats)?;
     for f in OUTPUT_FILES {
@@ -304,12 +371,5 @@ pub fn merge(
     }
     manifest.complete = true;
     manifest.write(out)?;
-    drop(lock);
-    Ok(MergeReport {
-        out: out.to_path_buf(),
-        shards: dirs.len() as u64,
-        cases: total,
-        stats,
-        wall_s: start.elapsed().as_secs_f64(),
-    })
+    Ok(stats)
 }

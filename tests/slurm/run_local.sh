@@ -4,7 +4,8 @@
 # installs Slurm 22.05 and munge from the Debian packages when missing (needs root), starts
 # munged, slurmctld and slurmd in a scratch directory (no systemd, proctrack/linuxproc,
 # task/none: no cgroups), submits a 4-task job array of a 20,000-case Monte Carlo and its merge
-# (--dependency=afterok) through examples/slurm/submit.sh, runs the same campaign as one
+# (--dependency=afterok) through examples/slurm/submit.sh, requeues the merge job after a
+# simulated interruption and after it finished, runs the same campaign as one
 # process, and compares the two: cases.parquet row for row and bit for bit (metadata aside,
 # which names the command) and summary.json byte for byte. It stops the daemons it started, by
 # PID, and prints one summary line; exit 0 only if the results are equal.
@@ -146,6 +147,40 @@ t_cluster=$(( $(date +%s) - t_jobs ))
 [[ -f "$CAMPAIGN/merged/summary.json" ]] \
     || fail "no merged result; logs: $(tail -n 3 "$W"/logs/*.log 2>/dev/null | tr '\n' ' ')"
 
+# --- the merge job requeued: once after an interruption, once after it finished --------------------
+# What a kill of the merge leaves (its manifest not complete, a temporary of a process that is
+# gone), then the same merge job again; then once more on the finished directory (verified and
+# left alone). Both must exit 0, the temporary must be gone, and the result is compared below.
+rerun_merge() {
+    local job
+    job=$(sbatch --parsable $SBATCH_ARGS --export=ALL "$repo/examples/slurm/merge.sbatch")
+    job=${job%%;*}
+    while [[ -n "$(squeue -h -j "$job" 2>/dev/null)" ]]; do
+        (( $(date +%s) < deadline )) || fail "merge job $job still queued after ${SLURM_TIMEOUT_S} s"
+        sleep 0.5
+    done
+    [[ -s "$CAMPAIGN/merged.json" ]] || fail "requeued merge job $job wrote no report"
+}
+"$py" - "$CAMPAIGN/merged/manifest.json" <<'PY'
+import json, sys
+p = sys.argv[1]
+m = json.load(open(p))
+m["complete"] = False
+json.dump(m, open(p, "w"), indent=2)
+PY
+dead=4000000
+while [[ -e /proc/$dead ]]; do dead=$((dead + 1)); done
+stale=$CAMPAIGN/merged/cases.parquet.aerocap-tmp-$dead
+echo partial > "$stale"
+rm -f "$CAMPAIGN/merged.json"
+rerun_merge
+[[ ! -e "$stale" ]] || fail "the requeued merge left the interrupted merge's temporary"
+grep -q '"already_complete": false' "$CAMPAIGN/merged.json" || fail "the requeued merge did not redo the merge"
+rm -f "$CAMPAIGN/merged.json"
+rerun_merge
+grep -q '"already_complete": true' "$CAMPAIGN/merged.json" || fail "the merge of a finished directory did not leave it alone"
+say "merge requeued twice (interrupted, finished): both exit 0"
+
 # --- the same campaign as one process -----------------------------------------------------------
 "$bin" montecarlo --cases "$CASES" --seed "$SEED" --batch-cases "$BATCH_CASES" \
     --out "$W/one" --quiet --json > "$W/one.json"
@@ -170,7 +205,7 @@ PY
 read -r rows_cluster rows_one data <<<"$verdict"
 if cmp -s "$CAMPAIGN/merged/summary.json" "$W/one/summary.json"; then summary=identical; else summary=different; fi
 total=$(( $(date +%s) - t_start ))
-line="Slurm $version, $SHARDS-task array of $CASES cases (seed $SEED) + merge (afterok) in ${t_cluster} s: merged $rows_cluster rows vs one process $rows_one rows, data $data, summary.json $summary (${total} s in all)"
+line="Slurm $version, $SHARDS-task array of $CASES cases (seed $SEED) + merge (afterok) in ${t_cluster} s, merge requeued after an interruption and after finishing: merged $rows_cluster rows vs one process $rows_one rows, data $data, summary.json $summary (${total} s in all)"
 if [[ "$data" == equal && "$summary" == identical && "$rows_cluster" == "$CASES" ]]; then
     echo "slurm-local: PASS: $line"
 else

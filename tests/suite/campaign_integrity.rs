@@ -896,3 +896,83 @@ fn cli_run_case_table_matches_simulate() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Issue 23, finding 2: a merge can be re-run into its own `--out`. Finished: verified and
+/// left alone (exit 0, the files untouched). Interrupted (what a kill leaves: the manifest not
+/// complete, a temporary of a dead process): redone, the temporary removed, the rows those of
+/// the first merge. Another campaign there: refused in merge's words, `--overwrite` replaces.
+#[test]
+fn cli_merge_reruns_into_its_own_out() {
+    let d = tmpdir("int-merge-rerun");
+    let shards: Vec<PathBuf> = (0..2).map(|k| d.join(format!("s{k}"))).collect();
+    for (k, s) in shards.iter().enumerate() {
+        run_ok(&mc(
+            s,
+            &[
+                "--cases",
+                "300",
+                "--seed",
+                "9",
+                "--shard",
+                &format!("{k}/2"),
+            ],
+        ));
+    }
+    let out = d.join("merged");
+    let merge = |extra: &[&str]| {
+        let mut a = vec!["merge", "--quiet", "--out", path(&out)];
+        a.extend(extra);
+        a.extend(shards.iter().map(|s| path(s)));
+        aerocap(&a)
+    };
+    assert!(merge(&[]).status.success());
+    let first = rows(&out.join("cases.parquet"));
+    let summary = std::fs::read(out.join("summary.json")).unwrap();
+    let again = merge(&[]);
+    assert!(again.status.success(), "{}", stderr(&again));
+    assert!(String::from_utf8_lossy(&again.stdout).contains("finished already"));
+    // Interrupted: manifest not complete, a temporary of a process that is gone.
+    let m = out.join("manifest.json");
+    let text = std::fs::read_to_string(&m).unwrap();
+    std::fs::write(
+        &m,
+        text.replace("\"complete\": true", "\"complete\": false"),
+    )
+    .unwrap();
+    let dead_pid = (4_000_000..4_100_000)
+        .find(|p| !Path::new(&format!("/proc/{p}")).exists())
+        .unwrap();
+    let tmp = out.join(format!("cases.parquet.aerocap-tmp-{dead_pid}"));
+    std::fs::write(&tmp, b"partial").unwrap();
+    let redo = merge(&[]);
+    assert!(redo.status.success(), "{}", stderr(&redo));
+    assert!(!tmp.exists(), "the dead merge's temporary was left");
+    assert!(rows(&out.join("cases.parquet")) == first);
+    assert_eq!(std::fs::read(out.join("summary.json")).unwrap(), summary);
+    // Another campaign in --out.
+    let other = d.join("other");
+    run_ok(&mc(&other, &["--cases", "10", "--seed", "9"]));
+    let refused = aerocap(&[
+        "merge",
+        "--quiet",
+        "--out",
+        path(&other),
+        path(&shards[0]),
+        path(&shards[1]),
+    ]);
+    assert_eq!(refused.status.code(), Some(2));
+    let e = stderr(&refused);
+    assert!(e.contains("--overwrite") && !e.contains("--resume"), "{e}");
+    let replaced = aerocap(&[
+        "merge",
+        "--quiet",
+        "--overwrite",
+        "--out",
+        path(&other),
+        path(&shards[0]),
+        path(&shards[1]),
+    ]);
+    assert!(replaced.status.success(), "{}", stderr(&replaced));
+    assert!(rows(&other.join("cases.parquet")) == first);
+    let _ = std::fs::remove_dir_all(&d);
+}

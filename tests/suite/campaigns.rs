@@ -411,7 +411,7 @@ fn regression_resume_and_merge_refuse_a_changed_input_file() {
         sd
     };
     let (a, b) = (shard(0, 10.0), shard(1, 20.0));
-    let e = montecarlo::merge(&d.join("merged"), &[a, b], "test")
+    let e = montecarlo::merge(&d.join("merged"), &[a, b], "test", false)
         .unwrap_err()
         .to_string();
     assert!(e.contains("atmosphere.wind_table_file"), "{e}");
