@@ -236,6 +236,15 @@ fn remove_parts(parts: &Path) {
     let _ = std::fs::remove_dir(parts); // fails (and keeps it) when the user left files there
 }
 
+/// The Arrow schema of a Parquet file.
+fn parquet_schema(path: &Path) -> Result<arrow::datatypes::SchemaRef, CampaignError> {
+    let f = std::fs::File::open(path).map_err(|e| CampaignError::io(path, e))?;
+    ParquetRecordBatchReaderBuilder::try_new(f)
+        // The fields only: the file's key-value metadata is the publisher's to write.
+        .map(|b| std::sync::Arc::new(arrow::datatypes::Schema::new(b.schema().fields().clone())))
+        .map_err(|e| CampaignError::io(path, e))
+}
+
 fn read_batches(path: &Path) -> Result<Vec<RecordBatch>, CampaignError> {
     let f = std::fs::File::open(path).map_err(|e| CampaignError::io(path, e))?;
     let r = ParquetRecordBatchReaderBuilder::try_new(f)
@@ -338,12 +347,9 @@ pub fn run_campaign(
         index: identity.shard_index,
         count: identity.shard_count,
     };
+    // A shard can hold no case (`--cases 2 --shard 2/3`): a valid campaign of one empty
+    // part, whose datasets have the schema and no rows, so that every shard merges.
     let n = shard.len(source.total());
-    if n == 0 {
-        return Err(CampaignError::Input(
-            "no cases in this shard (--cases must exceed the shard index)".into(),
-        ));
-    }
     let cfg = Arc::new(crate::setup::run_config(s)?);
     let (lock, mut manifest, temps) = open_dir(s, &identity, o)?;
     let mut report = CampaignReport {
@@ -372,7 +378,7 @@ pub fn run_campaign(
     let parts_dir = o.out.join("parts");
     std::fs::create_dir_all(&parts_dir).map_err(|e| CampaignError::io(&parts_dir, e))?;
     let batch = o.batch_cases.max(1);
-    let n_parts = n.div_ceil(batch);
+    let n_parts = n.div_ceil(batch).max(1);
     let progress = Progress::start(o.progress, &o.label, n, 0);
     let mut new_parts = 0usize;
     for k in 0..n_parts {
@@ -381,7 +387,7 @@ pub fn run_campaign(
             campaign: campaign.clone(),
             part: k,
             case_first: shard.id(a),
-            case_last: shard.id(b - 1),
+            case_last: shard.id(b.max(a + 1) - 1),
             cases: b - a,
             sha256: String::new(),
             histories_sha256: None,
@@ -482,6 +488,12 @@ fn publish(
     for k in 0..n_parts {
         for b in read_batches(&part_path(parts_dir, k))? {
             cases.push(&b)?;
+        }
+        if n == 0 {
+            // The empty part: no batch to read, its schema still names the columns.
+            cases.push(&RecordBatch::new_empty(parquet_schema(&part_path(
+                parts_dir, k,
+            ))?))?;
         }
         let hp = histories_path(parts_dir, k);
         if hp.exists() {

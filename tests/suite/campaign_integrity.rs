@@ -976,3 +976,45 @@ fn cli_merge_reruns_into_its_own_out() {
     assert!(rows(&other.join("cases.parquet")) == first);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Issue 23, finding 7: a shard with no case (`--cases 2 --shard 2/3`) is a valid campaign
+/// (exit 0, a `cases.parquet` with every column and no row) and the three shards merge into
+/// the one-process run: the same rows and the same `summary.json` bytes.
+#[test]
+fn cli_empty_shard_is_a_campaign_and_merges() {
+    let d = tmpdir("int-empty-shard");
+    let shards: Vec<PathBuf> = (0..3).map(|k| d.join(format!("s{k}"))).collect();
+    for (k, s) in shards.iter().enumerate() {
+        run_ok(&mc(
+            s,
+            &["--cases", "2", "--seed", "4", "--shard", &format!("{k}/3")],
+        ));
+    }
+    assert!(rows(&shards[2].join("cases.parquet")).is_empty());
+    let one = d.join("one");
+    run_ok(&mc(&one, &["--cases", "2", "--seed", "4"]));
+    let fields = |p: &Path| {
+        let f = std::fs::File::open(p).unwrap();
+        let b = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(f).unwrap();
+        b.schema()
+            .fields()
+            .iter()
+            .map(|f| f.name().clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        fields(&shards[2].join("cases.parquet")),
+        fields(&one.join("cases.parquet"))
+    );
+    let merged = d.join("merged");
+    let mut a = vec!["merge", "--quiet", "--out", path(&merged)];
+    a.extend(shards.iter().map(|s| path(s)));
+    let o = aerocap(&a);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(rows(&merged.join("cases.parquet")) == rows(&one.join("cases.parquet")));
+    assert_eq!(
+        std::fs::read(merged.join("summary.json")).unwrap(),
+        std::fs::read(one.join("summary.json")).unwrap()
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
