@@ -74,6 +74,19 @@ pub fn thesis_inputs(s: &Scenario) -> bool {
     s.budget == d.budget && s.target == d.target && s.planet == d.planet
 }
 
+/// The comparison is the thesis's Mars insertion: its `[budget]` keys (the arrival
+/// v-infinity `mars_v_infinity_km_s`, the thesis's exit orbit) are Mars values, so another
+/// planet is refused with the reason rather than budgeted from Mars numbers.
+pub fn check_planet(s: &Scenario) -> Result<(), String> {
+    if s.planet.name == "mars" {
+        return Ok(());
+    }
+    Err(format!(
+        "planet.name = \"{}\": the propulsive comparison (thesis 4.6-4.7) is a Mars insertion; its [budget] keys (mars_v_infinity_km_s, the thesis's exit orbit exit_apoapsis_altitude_km / exit_apoapsis_speed_km_s) are Mars values, not computed for another planet",
+        s.planet.name
+    ))
+}
+
 pub fn budget(s: &Scenario) -> Budget {
     let b = &s.budget;
     let mu_m = s.planet.mu_km3_s2;

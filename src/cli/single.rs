@@ -44,7 +44,9 @@ pub fn simulate(sc: &ScenarioArgs, out: Option<&Path>, json: bool) -> CliResult 
 }
 
 pub fn budget(sc: &ScenarioArgs, json: bool) -> CliResult {
-    let b = budget::budget(&load(sc)?);
+    let s = load(sc)?;
+    budget::check_planet(&s)?;
+    let b = budget::budget(&s);
     if json {
         println!("{}", serde_json::to_string(&b).map_err(|e| e.to_string())?);
     } else {

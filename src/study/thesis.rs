@@ -88,6 +88,14 @@ pub fn run_thesis_study(
     command_line: &str,
 ) -> Result<PathBuf, StudyError> {
     let start = Instant::now();
+    if base.planet.name != "mars" {
+        // Every section reproduces a Mars figure or table of the thesis (chapter 4), and the
+        // budget is a Mars insertion: on another planet nothing of it has a thesis value.
+        return Err(StudyError::Scenario(format!(
+            "planet.name = \"{}\": study thesis reproduces the thesis's Mars chapter (its figures, tables and the Mars insertion budget); fly this planet with simulate, montecarlo, compare or corridor",
+            base.planet.name
+        )));
+    }
     std::fs::create_dir_all(out).map_err(|e| StudyError::io(out, e))?;
     let mut rep = Report {
         md: String::new(),

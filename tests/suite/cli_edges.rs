@@ -225,3 +225,40 @@ fn cli_compare_checks_every_mode_before_flying() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Issue 23, finding 8: the thesis's propulsive comparison is a Mars insertion and `study
+/// thesis` a reproduction of its Mars chapter. On the Venus reference both refuse naming the
+/// planet and the reason (exit 2, nothing written), rather than a "Mars insertion" from Mars
+/// numbers (periapsis -5,320 km before).
+#[test]
+fn cli_budget_and_study_on_another_planet_refuse_naming_it() {
+    let venus = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/scenarios/venus_reference.toml"
+    );
+    let d = tmpdir("study-venus");
+    for (args, says) in [
+        (vec!["budget", "--scenario", venus], "Mars insertion"),
+        (
+            vec![
+                "study",
+                "thesis",
+                "--scenario",
+                venus,
+                "--out",
+                d.to_str().unwrap(),
+            ],
+            "Mars chapter",
+        ),
+    ] {
+        let o = bin().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("venus") && err.contains(says),
+            "{args:?}: {err}"
+        );
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+    assert!(!d.join("report.md").exists());
+}
