@@ -186,6 +186,9 @@ pub enum Cmd {
         /// Continue the laws' campaigns (each must be the same campaign).
         #[arg(long)]
         resume: bool,
+        /// Replace aerocap's own files of earlier campaigns in each DIR/<mode>/ (nothing else).
+        #[arg(long, conflicts_with = "resume")]
+        overwrite: bool,
         #[command(flatten)]
         report: ReportArgs,
     },

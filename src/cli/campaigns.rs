@@ -150,21 +150,20 @@ pub fn merge(out: &Path, shards: &[PathBuf], overwrite: bool, report: ReportArgs
     Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
 pub fn compare(
     sc: &ScenarioArgs,
     modes: &str,
     cases: u64,
     seed: u64,
     out: &Path,
-    batch_cases: usize,
-    resume: bool,
+    (batch_cases, resume, overwrite): (usize, bool, bool),
     report: ReportArgs,
 ) -> CliResult {
     let s = load(sc)?;
     let mut opts = McOptions::new(out.to_path_buf(), cases, seed);
     opts.batch_cases = batch_cases;
     opts.resume = resume;
+    opts.overwrite = overwrite;
     opts.progress = report.progress()?;
     opts.command_line = command_line();
     let modes: Vec<String> = modes.split(',').map(|m| m.trim().to_string()).collect();

@@ -98,8 +98,17 @@ pub fn dispatch(cmd: Cmd) -> CliResult {
             out,
             batch_cases,
             resume,
+            overwrite,
             report,
-        } => campaigns::compare(&sc, &modes, cases, seed, &out, batch_cases, resume, report),
+        } => campaigns::compare(
+            &sc,
+            &modes,
+            cases,
+            seed,
+            &out,
+            (batch_cases, resume, overwrite),
+            report,
+        ),
         Cmd::Tune {
             sc,
             law,

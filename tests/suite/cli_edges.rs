@@ -198,7 +198,8 @@ fn cli_non_utf8_argument_is_a_named_error() {
 }
 
 /// `compare` checks every mode before it flies any (issue 23: `--modes fnpag,nonsense` flew
-/// every FNPAG case first): a bad or a repeated mode is exit 2 and no campaign directory.
+/// every FNPAG case first): a bad or a repeated mode is exit 2 and no campaign directory;
+/// an earlier comparison in --out is refused, and replaced with `--overwrite`.
 #[test]
 fn cli_compare_checks_every_mode_before_flying() {
     let d = tmpdir("compare-modes");
@@ -223,6 +224,34 @@ fn cli_compare_checks_every_mode_before_flying() {
             "{modes}: {first} flew before the check"
         );
     }
+    // Flown again into the same --out: refused, then replaced with --overwrite (as montecarlo).
+    let compare = |extra: &[&str]| {
+        bin()
+            .args([
+                "compare",
+                "--modes",
+                "predguid,fnpag",
+                "--cases",
+                "16",
+                "--seed",
+                "1",
+            ])
+            .args(["--quiet", "--json", "--out"])
+            .arg(&d)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    assert!(compare(&[]).status.success());
+    let again = compare(&[]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--overwrite"));
+    let replaced = compare(&["--overwrite"]);
+    assert!(
+        replaced.status.success(),
+        "{}",
+        String::from_utf8_lossy(&replaced.stderr)
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 
