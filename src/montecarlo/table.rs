@@ -139,7 +139,14 @@ impl CaseTable {
         if rows == 0 {
             return Err(CampaignError::Input("the case table has no rows".into()));
         }
-        for n in &names {
+        for (i, n) in names.iter().enumerate() {
+            if let Some(j) = names[..i].iter().position(|m| m == n) {
+                return Err(CampaignError::Input(format!(
+                    "case table column {n}: named twice (columns {} and {}); each key once",
+                    j + 1,
+                    i + 1
+                )));
+            }
             if !n.contains('.') {
                 return Err(CampaignError::Input(format!(
                     "case table column {n}: not a scenario key (section.key, e.g. entry.flight_path_angle_deg)"
@@ -162,57 +169,48 @@ impl CaseTable {
         })
     }
 
-    /// CSV with a header of scenario keys; numbers, `true`/`false`, or text.
+    /// CSV (RFC 4180: quoted fields and headers, a UTF-8 byte-order mark, `#` comment lines)
+    /// with a header of scenario keys. A column is typed by its first non-empty cell: a
+    /// number, `true` / `false`, or text; a later cell of a number or flag column that is
+    /// not one is an error naming its row (the case id), line and column. An empty cell
+    /// keeps the scenario's value.
     pub fn from_csv(text: &str) -> Result<CaseTable, CampaignError> {
-        let mut lines = text
-            .lines()
-            .map(str::trim)
-            .filter(|l| !l.is_empty() && !l.starts_with('#'));
-        let names: Vec<String> = lines
-            .next()
-            .ok_or_else(|| CampaignError::Input("the case table is empty".into()))?
-            .split(',')
-            .map(|s| s.trim().to_string())
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let mut r = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes());
+        let bad = |e: csv::Error| {
+            let at = e
+                .position()
+                .map(|p| format!(" line {}", p.line()))
+                .unwrap_or_default();
+            CampaignError::Input(format!("case table{at}: {e}"))
+        };
+        let names: Vec<String> = r
+            .headers()
+            .map_err(bad)?
+            .iter()
+            .map(str::to_string)
             .collect();
-        let mut cells: Vec<Vec<String>> = vec![vec![]; names.len()];
+        if names.is_empty() || names.iter().all(String::is_empty) {
+            return Err(CampaignError::Input("the case table is empty".into()));
+        }
+        let mut cells: Vec<Vec<(String, u64)>> = vec![vec![]; names.len()];
         let mut rows = 0;
-        for (r, line) in lines.enumerate() {
-            let v: Vec<&str> = line.split(',').map(str::trim).collect();
-            if v.len() != names.len() {
-                return Err(CampaignError::Input(format!(
-                    "case table row {r}: {} cells for {} columns",
-                    v.len(),
-                    names.len()
-                )));
-            }
-            for (c, x) in v.into_iter().enumerate() {
-                cells[c].push(x.to_string());
+        for rec in r.records() {
+            let rec = rec.map_err(bad)?;
+            let line = rec.position().map_or(0, |p| p.line());
+            for (c, x) in rec.iter().enumerate() {
+                cells[c].push((x.to_string(), line));
             }
             rows += 1;
         }
         let columns = cells
-            .into_iter()
-            .map(|col| {
-                if col.iter().all(|x| x.parse::<f64>().is_ok() || x.is_empty()) {
-                    TableValues::Number(col.iter().map(|x| x.parse().ok()).collect())
-                } else if col
-                    .iter()
-                    .all(|x| x == "true" || x == "false" || x.is_empty())
-                {
-                    TableValues::Flag(
-                        col.iter()
-                            .map(|x| (!x.is_empty()).then(|| x == "true"))
-                            .collect(),
-                    )
-                } else {
-                    TableValues::Text(
-                        col.iter()
-                            .map(|x| (!x.is_empty()).then(|| x.clone()))
-                            .collect(),
-                    )
-                }
-            })
-            .collect();
+            .iter()
+            .zip(&names)
+            .map(|(col, name)| csv_column(name, col))
+            .collect::<Result<Vec<_>, _>>()?;
         CaseTable::new(names, columns, rows)
     }
 
@@ -250,7 +248,7 @@ impl CaseTable {
         let mut t = base.clone();
         for (name, col) in self.names.iter().zip(&self.columns) {
             let value = match col {
-                TableValues::Number(v) => v[r].map(|x| format!("{x:?}")),
+                TableValues::Number(v) => v[r].map(toml_number),
                 TableValues::Text(v) => v[r].as_ref().map(|x| format!("{x:?}")),
                 TableValues::Flag(v) => v[r].map(|x| x.to_string()),
             };
@@ -290,6 +288,65 @@ impl CaseTable {
             });
         }
         cols
+    }
+}
+
+/// A table number as TOML: an integral value as an integer, so that integer keys
+/// (`guidance.fnpag.targeting_mode`) take it from a CSV or a float or int Parquet column;
+/// a float key reads the integer back to the same bits (exact below 2^53).
+fn toml_number(x: f64) -> String {
+    const EXACT_INTEGER_LIMIT: f64 = 9_007_199_254_740_992.0; // 2^53
+    if x.fract() == 0.0 && x.abs() < EXACT_INTEGER_LIMIT && !(x == 0.0 && x.is_sign_negative()) {
+        format!("{}", x as i64)
+    } else {
+        format!("{x:?}")
+    }
+}
+
+/// One CSV column, typed by its first non-empty cell (see [`CaseTable::from_csv`]).
+fn csv_column(name: &str, col: &[(String, u64)]) -> Result<TableValues, CampaignError> {
+    let first = col.iter().map(|c| c.0.as_str()).find(|x| !x.is_empty());
+    let is_flag = |x: &str| x == "true" || x == "false";
+    let wrong = |row: usize, what: &str| {
+        let (x, line) = &col[row];
+        CampaignError::Input(format!(
+            "case table row {row} (line {line}), column {name}: {:?} is not {what} (the column's first value is)",
+            cut(x)
+        ))
+    };
+    if first.is_some_and(|x| x.parse::<f64>().is_ok()) {
+        let mut v = Vec::with_capacity(col.len());
+        for (row, (x, _)) in col.iter().enumerate() {
+            v.push(match x.as_str() {
+                "" => None,
+                x => Some(x.parse::<f64>().map_err(|_| wrong(row, "a number"))?),
+            });
+        }
+        return Ok(TableValues::Number(v));
+    }
+    if first.is_some_and(is_flag) {
+        let mut v = Vec::with_capacity(col.len());
+        for (row, (x, _)) in col.iter().enumerate() {
+            v.push(match x.as_str() {
+                "" => None,
+                x if is_flag(x) => Some(x == "true"),
+                _ => return Err(wrong(row, "true or false")),
+            });
+        }
+        return Ok(TableValues::Flag(v));
+    }
+    Ok(TableValues::Text(
+        col.iter()
+            .map(|(x, _)| (!x.is_empty()).then(|| x.clone()))
+            .collect(),
+    ))
+}
+
+/// A value as a message shows it: at most 40 characters.
+fn cut(x: &str) -> String {
+    match x.char_indices().nth(40) {
+        Some((i, _)) => format!("{}...", &x[..i]),
+        None => x.to_string(),
     }
 }
 

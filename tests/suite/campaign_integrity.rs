@@ -1018,3 +1018,85 @@ fn cli_empty_shard_is_a_campaign_and_merges() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Issue 23, finding 3: case tables as their writers meant them. A UTF-8 byte-order mark,
+/// quoted headers and text (R's `write.csv`, pandas `QUOTE_NONNUMERIC`) and an integer key
+/// (`guidance.fnpag.targeting_mode`) from a CSV and from an integer Parquet column fly as
+/// `simulate --set` does; a bad cell names its own row, line and column; a repeated column
+/// is refused naming both positions; `cases.parquet` stays readable.
+#[test]
+fn cli_case_tables_parse_as_their_writers_meant() {
+    let d = tmpdir("int-table-parse");
+    std::fs::create_dir_all(&d).unwrap();
+    let simulate = aerocap(&[
+        "simulate",
+        "--json",
+        "--set",
+        "entry.flight_path_angle_deg=-15",
+        "--set",
+        "guidance.mode=fnpag",
+        "--set",
+        "guidance.fnpag.targeting_mode=2",
+    ]);
+    let want = json(&simulate)["apoapsis_altitude_km"].as_f64();
+    let csv = d.join("quoted.csv");
+    std::fs::write(
+        &csv,
+        "\u{feff}\"entry.flight_path_angle_deg\",\"guidance.mode\",\"guidance.fnpag.targeting_mode\"\n-15,\"fnpag\",2\n",
+    )
+    .unwrap();
+    // The same table as Parquet with an int64 column.
+    let pq = d.join("ints.parquet");
+    aerocap::output::write_parquet_atomic(
+        &pq,
+        vec![
+            aerocap::output::Column::F64("entry.flight_path_angle_deg", vec![Some(-15.0)]),
+            aerocap::output::Column::Str("guidance.mode", vec!["fnpag".into()]),
+            aerocap::output::Column::U64("guidance.fnpag.targeting_mode", vec![2]),
+        ],
+        &[],
+    )
+    .unwrap();
+    for (k, table) in [&csv, &pq].into_iter().enumerate() {
+        let out = d.join(format!("out{k}"));
+        let o = aerocap(&[
+            "run",
+            "--cases",
+            path(table),
+            "--out",
+            path(&out),
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}: {}", table.display(), stderr(&o));
+        let c = aerocap::output::read_f64_columns(
+            &out.join("cases.parquet"),
+            &["apoapsis_altitude_km"],
+        )
+        .unwrap();
+        assert_eq!(c.values[0][0], want, "{}", table.display());
+    }
+    let bad: [(&str, &str); 2] = [
+        (
+            "entry.flight_path_angle_deg\n-15\n-14\n-13\nabc\n",
+            "row 3 (line 5), column entry.flight_path_angle_deg: \"abc\"",
+        ),
+        (
+            "entry.flight_path_angle_deg,vehicle.lift_to_drag,entry.flight_path_angle_deg\n-15,1.5,-14\n",
+            "named twice (columns 1 and 3)",
+        ),
+    ];
+    for (text, needle) in bad {
+        std::fs::write(&csv, text).unwrap();
+        let o = aerocap(&[
+            "run",
+            "--cases",
+            path(&csv),
+            "--out",
+            path(&d.join("bad")),
+            "--quiet",
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{text}");
+        assert!(stderr(&o).contains(needle), "{needle}: {}", stderr(&o));
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
