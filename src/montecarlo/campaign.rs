@@ -207,6 +207,10 @@ const PLOT_STEMS: [&str; 3] = ["dv_cdf", "apoapsis_hist", "fpa_vs_apoapsis"];
 
 /// Remove aerocap's own files of an earlier campaign (manifest, outputs, plots, parts).
 pub(super) fn remove_own_files(dir: &Path) {
+    // The parts of the campaign this directory's manifest names (none without one).
+    if let Ok(Some(m)) = Manifest::read(dir) {
+        remove_parts(&dir.join("parts"), &m.identity.campaign_id());
+    }
     let mut names: Vec<String> = OUTPUT_FILES.iter().map(|s| s.to_string()).collect();
     names.push(MANIFEST_FILE.into());
     for stem in PLOT_STEMS {
@@ -216,20 +220,31 @@ pub(super) fn remove_own_files(dir: &Path) {
     for n in names {
         let _ = std::fs::remove_file(dir.join(n));
     }
-    remove_parts(&dir.join("parts"));
 }
 
-/// Remove part files, sidecars and part histories; the folder only if then empty.
-fn remove_parts(parts: &Path) {
+/// Remove the parts of campaign `campaign`: each part, its histories and its sidecar where
+/// the sidecar says this campaign wrote them (a file that only looks like a part is left);
+/// the folder only if then empty.
+fn remove_parts(parts: &Path, campaign: &str) {
     let Ok(entries) = std::fs::read_dir(parts) else {
         return;
     };
     for e in entries.flatten() {
         let n = e.file_name().to_string_lossy().to_string();
-        let ours = (n.starts_with("part-") || n.starts_with("histories-"))
-            && (n.ends_with(".parquet") || n.ends_with(".json"))
-            && n.chars().filter(char::is_ascii_digit).count() == 6;
-        if ours {
+        let Some(k) = n
+            .strip_prefix("part-")
+            .and_then(|r| r.strip_suffix(".json"))
+            .filter(|d| d.len() == 6)
+            .and_then(|d| d.parse::<u64>().ok())
+        else {
+            continue;
+        };
+        let side = std::fs::read_to_string(e.path())
+            .ok()
+            .and_then(|t| serde_json::from_str::<crate::store::PartSidecar>(&t).ok());
+        if side.is_some_and(|s| s.campaign == campaign && s.part == k) {
+            let _ = std::fs::remove_file(part_path(parts, k));
+            let _ = std::fs::remove_file(histories_path(parts, k));
             let _ = std::fs::remove_file(e.path());
         }
     }
@@ -324,6 +339,13 @@ fn open_dir(
 pub(super) fn verify_outputs(dir: &Path, m: &Manifest) -> Result<(), CampaignError> {
     for (name, hash) in &m.outputs {
         let p = dir.join(name);
+        if !p.exists() {
+            return Err(StoreError::Corrupt {
+                path: p.display().to_string(),
+                message: "missing: the finished campaign wrote it (manifest.json lists it); rerun with --overwrite to fly the campaign again".into(),
+            }
+            .into());
+        }
         if &sha256_file(&p)? != hash {
             return Err(StoreError::Corrupt {
                 path: p.display().to_string(),
@@ -440,7 +462,7 @@ pub fn run_campaign(
     }
     manifest.complete = true;
     manifest.write(&o.out)?;
-    remove_parts(&parts_dir);
+    remove_parts(&parts_dir, &campaign);
     drop(lock);
     report.stats = Some(stats);
     report.complete = true;

@@ -9,16 +9,37 @@ pub enum ScenarioError {
     Syntax { message: String },
     #[error("{field}: unknown key (allowed: {allowed})")]
     UnknownKey { field: String, allowed: String },
-    #[error("{field}: {message}")]
+    #[error("{field}: {}", cut_long(.message))]
     Type { field: String, message: String },
-    #[error("{field} = {value}: allowed range {allowed}")]
+    #[error("{field} = {}: allowed range {allowed}", cut_long(.value))]
     OutOfRange {
         field: String,
         value: String,
         allowed: String,
     },
-    #[error("--set {arg}: {reason}")]
+    #[error("--set {}: {}", cut_long(.arg), cut_long(.reason))]
     BadOverride { arg: String, reason: String },
+}
+
+/// Longest run of non-space characters a message shows whole.
+const MESSAGE_WORD_MAX_CHARS: usize = 64;
+/// What a cut word keeps.
+const MESSAGE_WORD_KEPT_CHARS: usize = 40;
+
+/// A message with each overlong word (a 300-digit value, a pasted blob) cut to its start and
+/// its length: the message stays one readable line; the error's fields keep the whole value.
+pub fn cut_long(text: &str) -> String {
+    text.split(' ')
+        .map(|w| {
+            let n = w.chars().count();
+            if n <= MESSAGE_WORD_MAX_CHARS {
+                return w.to_string();
+            }
+            let kept: String = w.chars().take(MESSAGE_WORD_KEPT_CHARS).collect();
+            format!("{kept}... ({n} characters)")
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 impl ScenarioError {

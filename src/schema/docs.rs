@@ -44,8 +44,9 @@ const CAMPAIGN: &str = "\
   `complete`, and once complete `outputs` (file -> SHA-256). `--resume` and `merge` refuse any
   identity field that differs, naming it (a changed input file with both hashes); a finished
   campaign whose outputs no longer match their hashes is refused.
-- `.aerocap.lock` while a process writes (host, pid, start time, command); a second writer
-  exits 2 naming it. A lock whose process is gone on this host is stale and taken over.
+- `.aerocap.lock` while a process writes (host, pid, the process's start time, command); a
+  second writer exits 2 naming it. A lock of this host whose process is gone, or whose pid now
+  runs another process (another start time), is stale and taken over.
 - `parts/part-NNNNNN.parquet` + `.json` sidecar (campaign id, case-id range, case count,
   SHA-256) while running; a part whose sidecar is missing or disagrees is recomputed. The parts
   are removed once `cases.parquet` is published; nothing else in `parts/` is touched.

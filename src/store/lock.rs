@@ -1,6 +1,8 @@
 //! One writer per directory: `DIR/.aerocap.lock`, created exclusively, holding the owner
-//! (host, pid, start time, command). A lock whose process is gone on this host is stale and
-//! is taken over; a live one, or one from another host, refuses the second writer.
+//! (host, pid, the process's start time in clock ticks since boot from `/proc/PID/stat`,
+//! wall-clock start, command). A lock of this host whose pid is gone, or now runs another
+//! process (another start time: the pid was reused, or the container restarted), is stale
+//! and is taken over; a live one, or one from another host, refuses the second writer.
 
 use super::StoreError;
 use std::io::Write;
@@ -25,15 +27,29 @@ fn alive(pid: u32) -> bool {
     Path::new(&format!("/proc/{pid}")).exists()
 }
 
+/// When process `pid` started, clock ticks after boot (`/proc/PID/stat` field 22): with the
+/// pid, it names one process. None where it cannot be read.
+pub fn process_start_ticks(pid: u32) -> Option<u64> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // Field 2 is the command in parentheses (it may hold spaces): count after its ')'.
+    let rest = &stat[stat.rfind(')')? + 1..];
+    const START_TIME_AFTER_COMMAND: usize = 22 - 3;
+    rest.split_whitespace()
+        .nth(START_TIME_AFTER_COMMAND)?
+        .parse()
+        .ok()
+}
+
 impl DirLock {
     /// Take the lock of `dir` (created if needed).
     pub fn acquire(dir: &Path, command_line: &str) -> Result<DirLock, StoreError> {
         std::fs::create_dir_all(dir).map_err(|e| StoreError::io(dir, e))?;
         let path = dir.join(LOCK_FILE);
         let me = format!(
-            "host={} pid={} started_unix_s={} command={}",
+            "host={} pid={} proc_start_ticks={} started_unix_s={} command={}",
             hostname(),
             std::process::id(),
+            process_start_ticks(std::process::id()).unwrap_or(0),
             std::time::SystemTime::now()
                 .duration_since(std::time::UNIX_EPOCH)
                 .map(|d| d.as_secs())
@@ -76,7 +92,8 @@ impl DirLock {
         })
     }
 
-    /// A lock written by a process of this host that no longer runs.
+    /// A lock written by a process of this host that no longer runs: its pid is gone, or
+    /// the pid now belongs to a process with another start time.
     fn stale(owner: &str) -> bool {
         let field = |k: &str| {
             owner
@@ -86,7 +103,12 @@ impl DirLock {
         };
         let same_host = field("host=").is_some_and(|h| h == hostname());
         let pid = field("pid=").and_then(|p| p.parse::<u32>().ok());
-        same_host && pid.is_some_and(|p| p != std::process::id() && !alive(p))
+        let start = field("proc_start_ticks=").and_then(|t| t.parse::<u64>().ok());
+        let reused = |p: u32| match (start, process_start_ticks(p)) {
+            (Some(a), Some(b)) => a != 0 && a != b,
+            _ => false,
+        };
+        same_host && pid.is_some_and(|p| p != std::process::id() && (!alive(p) || reused(p)))
     }
 }
 

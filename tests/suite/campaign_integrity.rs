@@ -515,10 +515,15 @@ fn cli_memory_is_bounded_and_sizes_checked_first() {
 fn cli_only_own_files_are_removed() {
     let d = tmpdir("int-own");
     std::fs::create_dir_all(d.join("parts")).unwrap();
-    let mine: [PathBuf; 3] = [
+    // With files that only look like parts (issue 23, finding 9): no sidecar of this
+    // campaign says aerocap wrote them.
+    let mine: [PathBuf; 6] = [
         d.join("parts/notes.txt"),
         d.join("other.txt"),
         d.join("parts/part-x.csv"),
+        d.join("parts/part-000099.parquet"),
+        d.join("parts/part-000099.json"),
+        d.join("parts/histories-000099.parquet"),
     ];
     for p in &mine {
         std::fs::write(p, "the user's").unwrap();
@@ -1098,5 +1103,48 @@ fn cli_case_tables_parse_as_their_writers_meant() {
         assert_eq!(o.status.code(), Some(2), "{text}");
         assert!(stderr(&o).contains(needle), "{needle}: {}", stderr(&o));
     }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Issue 23, finding 9: a lock naming a live pid that now runs another process (pid reuse, a
+/// restarted container: its start time differs from the one the lock recorded) is stale and
+/// taken over; naming that live process with its own start time, it refuses.
+#[test]
+fn cli_lock_of_a_reused_pid_is_taken_over() {
+    let d = tmpdir("int-lock-reused");
+    std::fs::create_dir_all(&d).unwrap();
+    let lock = d.join(".aerocap.lock");
+    let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .unwrap()
+        .trim()
+        .to_string();
+    // A live process that is not an aerocap writer: this test's own.
+    let pid = std::process::id();
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+    let start: u64 = stat[stat.rfind(')').unwrap() + 1..]
+        .split_whitespace()
+        .nth(19)
+        .unwrap()
+        .parse()
+        .unwrap();
+    let write_lock = |ticks: u64| {
+        std::fs::write(
+            &lock,
+            format!("host={host} pid={pid} proc_start_ticks={ticks} started_unix_s=1 command=aerocap montecarlo"),
+        )
+        .unwrap()
+    };
+    write_lock(start);
+    let o = aerocap(&["montecarlo", "--out", path(&d), "--cases", "20", "--quiet"]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "a live owner refuses: {}",
+        stderr(&o)
+    );
+    assert!(stderr(&o).contains(&format!("pid={pid}")), "{}", stderr(&o));
+    write_lock(start + 1);
+    run_ok(&mc(&d, &["--cases", "20"]));
+    assert!(!lock.exists(), "the lock is released at the end");
     let _ = std::fs::remove_dir_all(&d);
 }

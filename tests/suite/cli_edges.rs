@@ -291,3 +291,37 @@ fn cli_budget_and_study_on_another_planet_refuse_naming_it() {
     }
     assert!(!d.join("report.md").exists());
 }
+
+/// Issue 23, finding 9 (messages): a 300-character value is cut in the one-line error (its
+/// start and its length), and resuming a finished campaign whose cases.parquet was deleted
+/// says it is missing and what to do, not a bare "No such file or directory".
+#[test]
+fn cli_messages_cut_long_values_and_name_missing_outputs() {
+    let long = "x".repeat(300);
+    let o = bin()
+        .args(["simulate", "--set", &format!("guidance.mode={long}")])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("(302 characters)") && err.len() < 250, "{err}");
+    let d = tmpdir("missing-output");
+    let mc = |extra: &[&str]| {
+        bin()
+            .args(["montecarlo", "--cases", "20", "--quiet", "--out"])
+            .arg(&d)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    assert!(mc(&[]).status.success());
+    std::fs::remove_file(d.join("cases.parquet")).unwrap();
+    let o = mc(&["--resume"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("cases.parquet: missing") && err.contains("--overwrite"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
