@@ -9,6 +9,7 @@
 pub mod budget;
 pub mod campaign;
 pub mod engine;
+pub mod files;
 pub mod frames;
 pub mod guidance;
 pub mod montecarlo;

@@ -1,12 +1,12 @@
 //! Drawing one case's truth from the scenario's `[dispersions]`.
 
-use crate::engine::{CaseSpec, GaussMarkov, NavigationErrors, RunConfig};
+use crate::engine::{BankProgram, CaseSpec, GaussMarkov, NavigationErrors, RunConfig};
 use crate::rng::{
     CaseRng, STREAM_DENSITY_PROFILE, STREAM_NAV_BIAS, STREAM_NAV_POSITION, STREAM_NAV_SCALE,
     STREAM_NAV_VELOCITY, STREAM_PARAMETER_BASE, STREAM_WIND_SCALE,
 };
 use crate::scenario::{DispersionsCfg, Dist, DistributionKind, PhysicalRange, Scenario};
-use crate::simulate::case_from_scenario;
+use crate::setup::case_from_entry;
 
 /// The drawn inputs of a case (what the dataset records).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -92,6 +92,18 @@ pub fn draw_case(
     case_id: u64,
     record: bool,
 ) -> (CaseSpec, Drawn) {
+    draw_case_flying(s, crate::setup::bank_program(s), cfg, seed, case_id, record)
+}
+
+/// [`draw_case`] with the scenario's bank program given (shared by a part's cases).
+pub fn draw_case_flying(
+    s: &Scenario,
+    bank: BankProgram,
+    cfg: &RunConfig,
+    seed: u64,
+    case_id: u64,
+    record: bool,
+) -> (CaseSpec, Drawn) {
     let d = &s.dispersions;
     let p = d.parameters();
     let ranges = crate::scenario::physical_ranges(s);
@@ -100,27 +112,29 @@ pub fn draw_case(
         let mut rng = CaseRng::new(seed, case_id, STREAM_PARAMETER_BASE + i as u64);
         x[i] = sample_within(&mut rng, *dist, d.truncation_sigmas, &ranges[i]);
     }
-    let mut c = s.clone();
+    // The drawn entry and nose radius only: no copy of the scenario (its bank schedule may
+    // hold 10^6 points).
+    let mut entry = s.entry.clone();
     let v0 = s.entry.speed_km_s();
-    c.entry.set_speed_km_s(v0 + x[0]);
-    c.entry.flight_path_angle_deg += x[1];
-    c.entry.heading_deg += x[2];
-    c.entry.latitude_deg += x[3];
-    c.vehicle.nose_radius_m += x[7];
+    entry.set_speed_km_s(v0 + x[0]);
+    entry.flight_path_angle_deg += x[1];
+    entry.heading_deg += x[2];
+    entry.latitude_deg += x[3];
+    let nose_radius_m = s.vehicle.nose_radius_m + x[7];
     let drawn = Drawn {
         entry_speed_km_s: v0 + x[0],
-        flight_path_angle_deg: c.entry.flight_path_angle_deg,
-        heading_deg: c.entry.heading_deg,
-        latitude_deg: c.entry.latitude_deg,
+        flight_path_angle_deg: entry.flight_path_angle_deg,
+        heading_deg: entry.heading_deg,
+        latitude_deg: entry.latitude_deg,
         density_bias: 1.0 + x[4],
         lift_to_drag_scale: 1.0 + x[5],
         ballistic_coefficient_scale: 1.0 + x[6],
-        nose_radius_m: c.vehicle.nose_radius_m,
+        nose_radius_m,
         wind_scale_factor: 1.0,
         ..Drawn::default()
     };
     let mut drawn = drawn;
-    let mut spec = case_from_scenario(&c, cfg, record);
+    let mut spec = case_from_entry(s, &entry, nose_radius_m, bank, cfg, record);
     spec.density_scale = s.atmosphere.density_scale * drawn.density_bias;
     spec.lift_to_drag = s.vehicle.lift_to_drag * drawn.lift_to_drag_scale;
     spec.ballistic_coefficient_kg_m2 =

@@ -3,7 +3,7 @@
 
 use super::campaign::{run_campaign, CampaignOptions, CampaignReport, CaseSource, PartCases};
 pub use super::campaign::{HistorySelection, Shard};
-use super::draw::{draw_case, Drawn};
+use super::draw::{draw_case_flying, Drawn};
 use super::error::CampaignError;
 use crate::engine::RunConfig;
 use crate::output::{standard_metadata, Column, ProgressMode, BUILD_COMMIT};
@@ -73,9 +73,12 @@ impl CaseSource for Draws {
         ids: &[u64],
         record: &dyn Fn(u64) -> bool,
     ) -> Result<PartCases, CampaignError> {
+        // The dispersions leave the bank program alone: one copy of it serves the part (a
+        // 20,000-point schedule was 320 KB a case).
+        let bank = crate::setup::bank_program(&self.s);
         let (specs, drawn): (Vec<_>, Vec<_>) = ids
             .iter()
-            .map(|&id| draw_case(&self.s, cfg, self.seed, id, record(id)))
+            .map(|&id| draw_case_flying(&self.s, bank.clone(), cfg, self.seed, id, record(id)))
             .unzip();
         Ok(PartCases::single(cfg, specs, drawn_columns(ids, &drawn)))
     }

@@ -28,6 +28,9 @@ use arrow::record_batch::RecordBatch;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+/// Largest CSV case table read: 256 MiB (about 10^7 cells).
+pub const MAX_CASE_TABLE_FILE_BYTES: u64 = 256 << 20;
+
 /// One column of a case table.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TableValues {
@@ -223,7 +226,8 @@ impl CaseTable {
             .to_ascii_lowercase();
         match ext.as_str() {
             "csv" => {
-                let text = std::fs::read_to_string(path).map_err(|e| CampaignError::io(path, e))?;
+                let text = crate::files::read_text_capped(path, MAX_CASE_TABLE_FILE_BYTES)
+                    .map_err(|e| CampaignError::io(path, e))?;
                 CaseTable::from_csv(&text)
             }
             "parquet" | "pq" => {
@@ -363,6 +367,9 @@ pub(crate) struct TableSource {
     /// Each row's run settings: an index into `configs` (None: the scenario's own).
     row_config: Vec<Option<u32>>,
     configs: Vec<Arc<RunConfig>>,
+    /// The scenario's open-loop bank program, shared by every row that keeps it (a long
+    /// schedule is held once, not once per case).
+    base_bank: crate::engine::BankProgram,
 }
 
 impl TableSource {
@@ -375,6 +382,7 @@ impl TableSource {
             base: bt,
             row_config,
             configs,
+            base_bank: crate::setup::bank_program(base),
         })
     }
 }
@@ -410,9 +418,11 @@ impl CaseSource for TableSource {
                 }
             };
             let group = &mut groups[g].1;
-            group
-                .cases
-                .push(case_from_scenario(&s, &group.cfg, record(id)));
+            let mut case = case_from_scenario(&s, &group.cfg, record(id));
+            if case.bank == self.base_bank {
+                case.bank = self.base_bank.clone();
+            }
+            group.cases.push(case);
             group.positions.push(pos);
         }
         Ok(PartCases {

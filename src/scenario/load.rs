@@ -1,19 +1,26 @@
 use super::{validate::validate, Scenario, ScenarioError};
+use crate::files::read_text_capped;
 use serde::de::DeserializeOwned;
 use std::path::Path;
 
 /// The embedded thesis baseline.
 pub const DEFAULT_SCENARIO_TOML: &str = include_str!("../../data/scenarios/default.toml");
 
+/// Largest scenario file read: 64 MiB (a 10^6-point bank schedule is about 40 MB of TOML).
+pub const MAX_SCENARIO_FILE_BYTES: u64 = 64 << 20;
+
 /// Read an optional scenario file, merge it over the defaults and apply `--set` overrides.
 pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Scenario, ScenarioError> {
-    let user = match path {
-        Some(p) => Some(std::fs::read_to_string(p).map_err(|e| ScenarioError::Io {
-            path: p.display().to_string(),
-            message: e.to_string(),
-        })?),
-        None => None,
-    };
+    let user =
+        match path {
+            Some(p) => Some(read_text_capped(p, MAX_SCENARIO_FILE_BYTES).map_err(|e| {
+                ScenarioError::Io {
+                    path: p.display().to_string(),
+                    message: e.to_string(),
+                }
+            })?),
+            None => None,
+        };
     parse_with_overrides(user.as_deref(), sets)
 }
 

@@ -237,9 +237,21 @@ fn entry_speed_present(s: &Scenario) -> Result<(), ScenarioError> {
     }
 }
 
+/// Most points of a bank schedule: 10^6 (its TOML, about 40 MB, is in every dataset's
+/// metadata; 5 * 10^6 points made a cases.parquet pyarrow could not open).
+pub const MAX_BANK_SCHEDULE_POINTS: usize = 1_000_000;
+
 /// A bank schedule has one bank per time, times increasing from 0.
 fn bank_schedule(s: &Scenario) -> Result<(), ScenarioError> {
     let g = &s.guidance;
+    let longest = g.bank_schedule_time_s.len().max(g.bank_schedule_deg.len());
+    if longest > MAX_BANK_SCHEDULE_POINTS {
+        return Err(ScenarioError::range(
+            "guidance.bank_schedule_time_s",
+            format!("{longest} points"),
+            &format!("at most {MAX_BANK_SCHEDULE_POINTS} points (every dataset's metadata holds the scenario)"),
+        ));
+    }
     if g.mode != MODE_BANK_SCHEDULE {
         return Ok(());
     }

@@ -2,7 +2,7 @@
 
 use crate::engine::{BankProgram, CaseSpec, RunConfig};
 use crate::frames::entry_state;
-use crate::scenario::{Scenario, MODE_BANK_SCHEDULE, MODE_CONSTANT_BANK};
+use crate::scenario::{Entry, Scenario, MODE_BANK_SCHEDULE, MODE_CONSTANT_BANK};
 use std::sync::Arc;
 
 /// The open-loop bank program of a scenario.
@@ -27,15 +27,35 @@ pub fn bank_program(s: &Scenario) -> BankProgram {
 
 /// The case a scenario describes.
 pub fn case_from_scenario(s: &Scenario, cfg: &RunConfig, record: bool) -> CaseSpec {
-    let e = entry_state(&cfg.planet, &s.entry);
+    case_from_entry(
+        s,
+        &s.entry,
+        s.vehicle.nose_radius_m,
+        bank_program(s),
+        cfg,
+        record,
+    )
+}
+
+/// The case of scenario `s` entering at `entry` with nose radius `nose_radius_m` and flying
+/// `bank` (a dispersed case: no copy of the scenario, whose schedule may be long).
+pub fn case_from_entry(
+    s: &Scenario,
+    entry: &Entry,
+    nose_radius_m: f64,
+    bank: BankProgram,
+    cfg: &RunConfig,
+    record: bool,
+) -> CaseSpec {
+    let e = entry_state(&cfg.planet, entry);
     CaseSpec {
         r0_km: e.r_km.to_array(),
         v0_km_s: e.v_km_s.to_array(),
         ballistic_coefficient_kg_m2: s.vehicle.ballistic_coefficient_kg_m2,
         lift_to_drag: s.vehicle.lift_to_drag,
         density_scale: s.atmosphere.density_scale,
-        nose_radius_m: s.vehicle.nose_radius_m,
-        bank: bank_program(s),
+        nose_radius_m,
+        bank,
         nominal_ballistic_coefficient_kg_m2: s.vehicle.ballistic_coefficient_kg_m2,
         nominal_lift_to_drag: s.vehicle.lift_to_drag,
         record,

@@ -172,10 +172,16 @@ pub fn parse_wind_csv(text: &str) -> Result<WindTable, String> {
     WindTable::try_new(alt, east, north).map_err(|e| e.to_string())
 }
 
+/// Largest density or wind table file read: 64 MiB (the shipped tables are under 100 KB).
+pub const MAX_TABLE_FILE_BYTES: u64 = 64 << 20;
+
 /// The text of a table file: a `builtin:<name>` table or a file path.
 pub fn read_table_text(path: &str) -> Result<String, String> {
     builtin_table(path)
         .map(str::to_string)
-        .map_or_else(|| std::fs::read_to_string(path), Ok)
+        .map_or_else(
+            || crate::files::read_text_capped(std::path::Path::new(path), MAX_TABLE_FILE_BYTES),
+            Ok,
+        )
         .map_err(|e| e.to_string())
 }

@@ -12,7 +12,7 @@ mod derive;
 mod error;
 pub mod reserve;
 
-pub use case::{bank_program, case_from_scenario};
+pub use case::{bank_program, case_from_entry, case_from_scenario};
 pub use error::SetupError;
 
 use crate::engine::{RunConfig, TargetPlane};

@@ -1148,3 +1148,58 @@ fn cli_lock_of_a_reused_pid_is_taken_over() {
     assert!(!lock.exists(), "the lock is released at the end");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Issue 23, finding 4: memory is bounded by the batch whatever the scenario. A
+/// 10^6-point bank schedule (16 MB of arrays) over 10^4 dispersed cases is held once, not
+/// once per case (it was 320 KB a case for 20,000 points: 160 GB here); a scenario file
+/// past its limit (`/dev/zero`) is refused naming the limit.
+#[test]
+fn cli_memory_is_bounded_with_a_long_schedule() {
+    let d = tmpdir("int-long-schedule");
+    std::fs::create_dir_all(&d).unwrap();
+    let n = 1_000_000;
+    let times: Vec<String> = (0..n).map(|i| format!("{}", i as f64 * 0.01)).collect();
+    let banks = vec!["70.75"; n];
+    let scenario = d.join("long.toml");
+    std::fs::write(
+        &scenario,
+        format!(
+            "[guidance]\nmode = \"bank-schedule\"\nbank_schedule_time_s = [{}]\nbank_schedule_deg = [{}]\n",
+            times.join(","),
+            banks.join(",")
+        ),
+    )
+    .unwrap();
+    let out = d.join("mc");
+    let mut child = bin()
+        .args([
+            "montecarlo",
+            "--cases",
+            "10000",
+            "--seed",
+            "3",
+            "--quiet",
+            "--scenario",
+        ])
+        .args([path(&scenario), "--out", path(&out)])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut peak = 0;
+    let t0 = Instant::now();
+    while child.try_wait().unwrap().is_none() && t0.elapsed() < Duration::from_secs(300) {
+        peak = peak.max(vm_hwm_kb(&child).unwrap_or(0));
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let _ = child.kill();
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(ids(&out).len(), 10_000);
+    println!("10^6-point schedule, 10^4 cases: peak resident {peak} kB");
+    assert!(peak > 0 && peak < 600_000, "peak resident {peak} kB");
+    let o = aerocap(&["simulate", "--scenario", "/dev/zero"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("64 MiB"), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&d);
+}
