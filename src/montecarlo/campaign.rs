@@ -87,6 +87,82 @@ impl PartCases {
     }
 }
 
+/// Most recorded cases (with their time histories, about 1 MB a case at the 0.5 s step)
+/// a part holds in memory: the part flies in windows of consecutive cases with at most this
+/// many recorded, each window's histories written before the next flies.
+pub const HISTORY_WINDOW_CASES: usize = 128;
+
+/// What receives each window of a part: its first position and its outputs.
+type WindowSink<'a> = dyn FnMut(usize, &mut [CaseOutput]) -> Result<(), CampaignError> + 'a;
+/// A group's cases still to fly, with their positions in the part.
+type PendingCases = std::collections::VecDeque<(usize, CaseSpec)>;
+
+impl PartCases {
+    /// Fly the part in windows (see [`HISTORY_WINDOW_CASES`]; one window without recorded
+    /// cases); `on_window(first, outputs)` receives each window's outputs in part order with
+    /// their trajectories; the outputs returned have none. Results are those of [`Self::fly`]
+    /// bit for bit (a case's result does not depend on its batch).
+    pub(crate) fn fly_windows(
+        self,
+        recorded: &[bool],
+        done: &std::sync::atomic::AtomicU64,
+        on_window: &mut WindowSink,
+    ) -> Result<Vec<CaseOutput>, CampaignError> {
+        let n = recorded.len();
+        let mut groups: Vec<(Arc<RunConfig>, PendingCases)> = self
+            .groups
+            .into_iter()
+            .map(|g| (g.cfg, g.positions.into_iter().zip(g.cases).collect()))
+            .collect();
+        let mut outs = Vec::with_capacity(n);
+        let mut first = 0;
+        while first < n {
+            let mut end = first;
+            let mut kept = 0;
+            while end < n && (kept < HISTORY_WINDOW_CASES || !recorded[end]) {
+                kept += usize::from(recorded[end]);
+                end += 1;
+            }
+            let mut window: Vec<Option<CaseOutput>> = (first..end).map(|_| None).collect();
+            for (cfg, cases) in &mut groups {
+                let mut pos = vec![];
+                let mut specs = vec![];
+                while cases.front().is_some_and(|(p, _)| *p < end) {
+                    let (p, c) = cases.pop_front().expect("checked");
+                    pos.push(p);
+                    specs.push(c);
+                }
+                if specs.is_empty() {
+                    continue;
+                }
+                let (o, _) = run_batch_observed(cfg, &specs, Some(done));
+                for (p, out) in pos.into_iter().zip(o) {
+                    window[p - first] = Some(out);
+                }
+            }
+            let mut window = window
+                .into_iter()
+                .enumerate()
+                .map(|(i, o)| {
+                    o.ok_or_else(|| {
+                        CampaignError::Data(format!(
+                            "case {} of the part was in no group",
+                            first + i
+                        ))
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            on_window(first, &mut window)?;
+            outs.extend(window.into_iter().map(|mut o| {
+                o.trajectory = None;
+                o
+            }));
+            first = end;
+        }
+        Ok(outs)
+    }
+}
+
 /// Which cases keep time histories.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum HistorySelection {
@@ -251,12 +327,54 @@ fn remove_parts(parts: &Path, campaign: &str) {
     let _ = std::fs::remove_dir(parts); // fails (and keeps it) when the user left files there
 }
 
+/// Fly part `k` and write it: its histories streamed window by window (at most
+/// [`HISTORY_WINDOW_CASES`] recorded cases in memory), then the part file. Returns the
+/// histories' SHA-256 when the part has any.
+fn fly_part(
+    mut part: PartCases,
+    ids: &[u64],
+    recorded: &[bool],
+    parts_dir: &Path,
+    k: u64,
+    part_md: &[(String, String)],
+    done: &std::sync::atomic::AtomicU64,
+) -> Result<Option<String>, CampaignError> {
+    let mut cols = std::mem::take(&mut part.columns);
+    let hp = histories_path(parts_dir, k);
+    let mut hist = Publisher::new(&hp, part_md.to_vec(), 0, Box::new(|j| j), (0.0, 0.0), true);
+    let outs = part.fly_windows(recorded, done, &mut |first, window| {
+        if let Some(h) = history_columns(&ids[first..first + window.len()], window) {
+            hist.push(&crate::output::columns_to_batch(h).map_err(CampaignError::Data)?)?;
+        }
+        Ok(())
+    })?;
+    hist.finish(None)?;
+    let sums: Vec<_> = outs.iter().map(|x| &x.summary).collect();
+    cols.extend(crate::campaign::dataset::summary_columns(&sums));
+    write_parquet_atomic(&part_path(parts_dir, k), cols, part_md)?;
+    Ok(if hp.exists() {
+        Some(sha256_file(&hp)?)
+    } else {
+        None
+    })
+}
+
 /// The Arrow schema of a Parquet file.
 fn parquet_schema(path: &Path) -> Result<arrow::datatypes::SchemaRef, CampaignError> {
     let f = std::fs::File::open(path).map_err(|e| CampaignError::io(path, e))?;
     ParquetRecordBatchReaderBuilder::try_new(f)
         // The fields only: the file's key-value metadata is the publisher's to write.
         .map(|b| std::sync::Arc::new(arrow::datatypes::Schema::new(b.schema().fields().clone())))
+        .map_err(|e| CampaignError::io(path, e))
+}
+
+/// The batches of a Parquet file, read as they are consumed.
+fn batch_reader(
+    path: &Path,
+) -> Result<parquet::arrow::arrow_reader::ParquetRecordBatchReader, CampaignError> {
+    let f = std::fs::File::open(path).map_err(|e| CampaignError::io(path, e))?;
+    ParquetRecordBatchReaderBuilder::try_new(f)
+        .and_then(|b| b.with_batch_size(1 << 14).build())
         .map_err(|e| CampaignError::io(path, e))
 }
 
@@ -430,22 +548,21 @@ pub fn run_campaign(
             return Ok(finish_report(report, start));
         }
         let ids: Vec<u64> = (a..b).map(|j| shard.id(j)).collect();
-        let mut part = source.build(&cfg, &ids, &|id| o.histories.wants(id))?;
-        let mut cols = std::mem::take(&mut part.columns);
-        let outs = part.fly(ids.len(), progress.counter())?;
-        let mut side = expect;
         let mut part_md = md.clone();
         part_md.push(("aerocap.part".into(), k.to_string()));
-        if let Some(h) = history_columns(&ids, &outs) {
-            let hp = histories_path(&parts_dir, k);
-            write_parquet_atomic(&hp, h, &part_md)?;
-            side.histories_sha256 = Some(sha256_file(&hp)?);
-        }
-        let sums: Vec<_> = outs.iter().map(|x| &x.summary).collect();
-        cols.extend(crate::campaign::dataset::summary_columns(&sums));
-        let pp = part_path(&parts_dir, k);
-        write_parquet_atomic(&pp, cols, &part_md)?;
-        side.sha256 = sha256_file(&pp)?;
+        let part = source.build(&cfg, &ids, &|id| o.histories.wants(id))?;
+        let recorded: Vec<bool> = ids.iter().map(|&id| o.histories.wants(id)).collect();
+        let mut side = expect;
+        side.histories_sha256 = fly_part(
+            part,
+            &ids,
+            &recorded,
+            &parts_dir,
+            k,
+            &part_md,
+            progress.counter(),
+        )?;
+        side.sha256 = sha256_file(&part_path(&parts_dir, k))?;
         // The sidecar last: a part without one was interrupted and is recomputed.
         write_sidecar(&parts_dir, &side)?;
         report.cases_run += b - a;
@@ -519,8 +636,9 @@ fn publish(
         }
         let hp = histories_path(parts_dir, k);
         if hp.exists() {
-            for b in read_batches(&hp)? {
-                hist.push(&b)?;
+            // Streamed: a part's histories can be far larger than its cases.
+            for b in batch_reader(&hp)? {
+                hist.push(&b.map_err(|e| CampaignError::io(&hp, e))?)?;
             }
         }
     }

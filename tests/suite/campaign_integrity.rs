@@ -1203,3 +1203,53 @@ fn cli_memory_is_bounded_with_a_long_schedule() {
     assert!(stderr(&o).contains("64 MiB"), "{}", stderr(&o));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Issue 23, finding 4 (histories): `--histories every:1` streams each part's histories to
+/// its file window by window (at most 128 recorded cases in memory) and the publish step
+/// reads them back as a stream: 1,500 cases in one part stay under 400 MB resident (before:
+/// every history of the part in memory, twice, about 0.3 MB a case each time). Case 0's
+/// history is the same rows whether it flies with 1,499 other recorded cases or alone.
+#[test]
+fn cli_histories_memory_is_bounded_by_the_window() {
+    let d = tmpdir("int-histories-memory");
+    let every = d.join("every");
+    let mut child = bin()
+        .args(mc(
+            &every,
+            &["--cases", "1500", "--seed", "2", "--histories", "every:1"],
+        ))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut peak = 0;
+    let t0 = Instant::now();
+    while child.try_wait().unwrap().is_none() && t0.elapsed() < Duration::from_secs(300) {
+        peak = peak.max(vm_hwm_kb(&child).unwrap_or(0));
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let _ = child.kill();
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    println!("--histories every:1, 1,500 cases: peak resident {peak} kB");
+    assert!(peak > 0 && peak < 400_000, "peak resident {peak} kB");
+    let first = d.join("first");
+    run_ok(&mc(
+        &first,
+        &["--cases", "1500", "--seed", "2", "--histories", "first:1"],
+    ));
+    let case0 = |dir: &Path| -> Vec<(u64, String)> {
+        rows(&dir.join("histories.parquet"))
+            .into_iter()
+            .filter(|r| r.0 == 0)
+            .collect()
+    };
+    let (a, b) = (case0(&every), case0(&first));
+    assert!(
+        !a.is_empty() && a == b,
+        "case 0: {} rows against {}",
+        a.len(),
+        b.len()
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
