@@ -9,6 +9,7 @@ pub use lines::{line_plot, scatter_plot, Series};
 // PlotError and PlotResult are defined below.
 
 use plotters::coord::Shift;
+use plotters_backend::DrawingErrorKind;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
@@ -62,6 +63,33 @@ fn tmp(path: &Path) -> PathBuf {
     path.with_file_name(n)
 }
 
+/// A failed SVG write as the I/O error it is (a full disk reads "No space left on device").
+fn svg_error(path: &Path, e: DrawingAreaErrorKind<std::io::Error>) -> PlotError {
+    match e {
+        DrawingAreaErrorKind::BackendError(DrawingErrorKind::DrawingError(io)) => {
+            PlotError::io(path, io)
+        }
+        other => PlotError::draw(other),
+    }
+}
+
+/// A failed PNG write as its I/O or encoder error (the backend's own text is its Debug form).
+fn png_error(
+    path: &Path,
+    e: DrawingAreaErrorKind<plotters_bitmap::BitMapBackendError>,
+) -> PlotError {
+    use plotters_bitmap::BitMapBackendError as B;
+    match e {
+        DrawingAreaErrorKind::BackendError(DrawingErrorKind::DrawingError(B::IOError(io))) => {
+            PlotError::io(path, io)
+        }
+        DrawingAreaErrorKind::BackendError(DrawingErrorKind::DrawingError(B::ImageError(im))) => {
+            PlotError::io(path, im)
+        }
+        other => PlotError::draw(other),
+    }
+}
+
 /// Draw the same figure to `<stem>.svg` and `<stem>.png`, each written atomically.
 pub fn svg_and_png(
     stem: &Path,
@@ -80,15 +108,43 @@ pub fn svg_and_png(
         let root = SVGBackend::new(&ts, size).into_drawing_area();
         root.fill(&WHITE).map_err(PlotError::draw)?;
         draw(&root)?;
-        root.present().map_err(PlotError::draw)?;
+        root.present().map_err(|e| svg_error(&svg, e))?;
     }
     {
         let root = BitMapBackend::new(&tp, size).into_drawing_area();
         root.fill(&WHITE).map_err(PlotError::draw)?;
         draw_png(&root)?;
-        root.present().map_err(PlotError::draw)?;
+        root.present().map_err(|e| png_error(&png, e))?;
     }
     std::fs::rename(&ts, &svg).map_err(|e| PlotError::io(&svg, e))?;
     std::fs::rename(&tp, &png).map_err(|e| PlotError::io(&png, e))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 23, finding 9: a full disk while plotting reads as the I/O error with the file,
+    /// not the bitmap backend's Debug text (`IOError(Os { code: 28, ... })`).
+    #[test]
+    fn regression_a_failed_image_write_is_its_io_error() {
+        let full = || std::io::Error::from_raw_os_error(28);
+        let png = png_error(
+            Path::new("dir/dv_cdf.png"),
+            DrawingAreaErrorKind::BackendError(DrawingErrorKind::DrawingError(
+                plotters_bitmap::BitMapBackendError::IOError(full()),
+            )),
+        )
+        .to_string();
+        let svg = svg_error(
+            Path::new("dir/dv_cdf.svg"),
+            DrawingAreaErrorKind::BackendError(DrawingErrorKind::DrawingError(full())),
+        )
+        .to_string();
+        for (text, file) in [(png, "dir/dv_cdf.png"), (svg, "dir/dv_cdf.svg")] {
+            assert!(text.contains(file) && text.contains(&full().to_string()), "{text}");
+            assert!(!text.contains("Os {") && !text.contains("IOError"), "{text}");
+        }
+    }
 }
