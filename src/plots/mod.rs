@@ -9,8 +9,8 @@ pub use lines::{line_plot, scatter_plot, Series};
 // PlotError and PlotResult are defined below.
 
 use plotters::coord::Shift;
-use plotters_backend::DrawingErrorKind;
 use plotters::prelude::*;
+use plotters_backend::DrawingErrorKind;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
@@ -143,8 +143,14 @@ mod tests {
         )
         .to_string();
         for (text, file) in [(png, "dir/dv_cdf.png"), (svg, "dir/dv_cdf.svg")] {
-            assert!(text.contains(file) && text.contains(&full().to_string()), "{text}");
-            assert!(!text.contains("Os {") && !text.contains("IOError"), "{text}");
+            assert!(
+                text.contains(file) && text.contains(&full().to_string()),
+                "{text}"
+            );
+            assert!(
+                !text.contains("Os {") && !text.contains("IOError"),
+                "{text}"
+            );
         }
     }
 }

@@ -7,11 +7,11 @@ pub enum ScenarioError {
     Io { path: String, message: String },
     #[error("scenario is not valid TOML: {message}")]
     Syntax { message: String },
-    #[error("{field}: unknown key (allowed: {allowed})")]
+    #[error("{field}: unknown key{} (allowed: {allowed})", did_you_mean(last_segment(.field), .allowed.split(", ")))]
     UnknownKey { field: String, allowed: String },
     #[error("{field}: {}", cut_long(.message))]
     Type { field: String, message: String },
-    #[error("{field} = {}: allowed range {allowed}", cut_long(.value))]
+    #[error("{field} = {}: allowed range {allowed}{}", cut_long(.value), did_you_mean(.value.trim_matches('"'), choices(.allowed)))]
     OutOfRange {
         field: String,
         value: String,
@@ -19,6 +19,56 @@ pub enum ScenarioError {
     },
     #[error("--set {}: {}", cut_long(.arg), cut_long(.reason))]
     BadOverride { arg: String, reason: String },
+}
+
+fn last_segment(field: &str) -> &str {
+    field.rsplit('.').next().unwrap_or(field)
+}
+
+/// The values of an enumeration's allowed text (`one of a, b, c` or `"a" | "b"`); none for a
+/// numeric range.
+fn choices(allowed: &str) -> Vec<&str> {
+    let list = match allowed.strip_prefix("one of ") {
+        Some(rest) => rest.split(", ").collect::<Vec<_>>(),
+        None if allowed.contains(" | ") => allowed.split(" | ").collect(),
+        None => return vec![],
+    };
+    list.into_iter()
+        .map(|c| c.trim().trim_matches('"'))
+        .collect()
+}
+
+/// Edit distance (insertions, deletions, substitutions), case-insensitive.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (
+        a.to_lowercase().chars().collect(),
+        b.to_lowercase().chars().collect(),
+    );
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.iter().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let here = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(here + 1);
+            prev = here;
+        }
+    }
+    row[b.len()]
+}
+
+/// `; did you mean "x"?` for the closest candidate within a third of the word's length (at
+/// least 2 edits), else nothing.
+pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    let limit = (word.chars().count() / 3).max(2);
+    candidates
+        .into_iter()
+        .filter(|c| !c.is_empty() && *c != word)
+        .map(|c| (edit_distance(word, c), c))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| format!("; did you mean \"{c}\"?"))
+        .unwrap_or_default()
 }
 
 /// Longest run of non-space characters a message shows whole.

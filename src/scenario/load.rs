@@ -85,13 +85,15 @@ fn planet_name(user: Option<&toml::Table>, sets: &[String]) -> Option<String> {
         let (k, v) = a.split_once('=')?;
         (k.trim() == "planet.name").then(|| v.trim().trim_matches('"').to_string())
     });
-    from_sets.or_else(|| {
-        user?
-            .get("planet")?
-            .get("name")?
-            .as_str()
-            .map(str::to_string)
-    })
+    from_sets
+        .or_else(|| {
+            user?
+                .get("planet")?
+                .get("name")?
+                .as_str()
+                .map(str::to_string)
+        })
+        .map(|n| n.to_ascii_lowercase())
 }
 
 /// The planet file of `name`, or an error listing the known planets.
@@ -118,16 +120,25 @@ pub fn parse_with_overrides(
 ) -> Result<Scenario, ScenarioError> {
     let mut base = defaults()?;
     let user = user_toml.map(parse_table).transpose()?;
-    if let Some(name) = planet_name(user.as_ref(), sets) {
-        merge(&mut base, planet_layer(&name)?, "")?;
+    let planet = planet_name(user.as_ref(), sets);
+    if let Some(name) = &planet {
+        merge(&mut base, planet_layer(name)?, "")?;
     }
+    let user_keys = super::user_keys::UserKeys::of(user.as_ref(), sets);
+    // What the defaults and the planet file say, before the user's layers.
+    let layered = base.clone();
     if let Some(u) = user {
         merge(&mut base, u, "")?;
     }
     for arg in sets {
         apply_override(&mut base, arg)?;
     }
+    if let (Some(name), Some(toml::Value::Table(p))) = (&planet, base.get_mut("planet")) {
+        // Names are case-insensitive ("Mars" flies mars).
+        p.insert("name".into(), toml::Value::String(name.clone()));
+    }
     let scenario: Scenario = from_table("", base)?;
+    user_keys.check(&scenario, &layered)?;
     validate(&scenario)?;
     Ok(scenario)
 }

@@ -7,11 +7,13 @@ mod dispersions;
 mod error;
 mod load;
 pub mod rules;
+mod user_keys;
 pub mod validate;
 
 pub use dispersions::{check_nominal, physical_ranges, PhysicalRange, MAX_TRUNCATED_FRACTION};
 pub use error::ScenarioError;
 pub use load::{apply_override, from_table, load, parse_with_overrides, DEFAULT_SCENARIO_TOML};
+pub use user_keys::SHALLOWEST_ENTRY_FPA_DEG;
 pub use validate::validate;
 
 use serde::{Deserialize, Serialize};

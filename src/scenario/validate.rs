@@ -185,6 +185,16 @@ fn cross_checks(s: &Scenario) -> Result<(), ScenarioError> {
         Rule::positive("", "km").because("above the surface")
     };
     check(entry_altitude, "entry.altitude_km", s.entry.altitude_km)?;
+    if a.enabled {
+        // An entry descends through the interface (the Monte Carlo's physical range of the
+        // angle is (-90, 0) deg); 0 and above stay for vacuum runs (Kepler orbits).
+        check(
+            Rule::new("", -90.0, 0.0, Ends::Open, "deg")
+                .because("with the atmosphere enabled: an entry descends"),
+            "entry.flight_path_angle_deg",
+            s.entry.flight_path_angle_deg,
+        )?;
+    }
     entry_speed_present(s)?;
     validate_guidance_mode(s)?;
     bank_schedule(s)?;

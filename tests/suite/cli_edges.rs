@@ -325,3 +325,65 @@ fn cli_messages_cut_long_values_and_name_missing_outputs() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Issue 24 ("Why", inputs): a speed key of the frame not flown is refused when the user set
+/// it (it was silently ignored, byte-identical output); a positive or radian-looking entry
+/// angle is refused by every command (it flew and reported "target_miss"); planet names are
+/// case-insensitive; a mistyped key or value gets "did you mean".
+#[test]
+fn cli_inputs_that_cannot_take_effect_or_look_wrong_are_refused() {
+    let err = |args: &[&str]| {
+        let o = bin().args(args).output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let e = err(&["simulate", "--set", "entry.relative_speed_km_s=5.0"]);
+    assert!(
+        e.contains("entry.relative_speed_km_s: has no effect with entry.frame = \"thesis\""),
+        "{e}"
+    );
+    for cmd in [
+        &["simulate"][..],
+        &[
+            "montecarlo",
+            "--cases",
+            "4",
+            "--quiet",
+            "--out",
+            "/nonexistent/never-written",
+        ][..],
+        &["budget"][..],
+    ] {
+        for (fpa, says) in [("11", "(-90, 0) deg"), ("-0.19", "looks like radians")] {
+            let mut a = cmd.to_vec();
+            let set = format!("entry.flight_path_angle_deg={fpa}");
+            a.extend(["--set", &set]);
+            let e = err(&a);
+            assert!(e.contains(says), "{a:?}: {e}");
+        }
+    }
+    let json = |name: &str| {
+        let o = bin()
+            .args([
+                "simulate",
+                "--json",
+                "--set",
+                &format!("planet.name={name}"),
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        o.stdout
+    };
+    assert_eq!(json("Mars"), json("mars"));
+    let e = err(&["simulate", "--set", "entry.altitud_km=3"]);
+    assert!(e.contains("did you mean \"altitude_km\""), "{e}");
+    let e = err(&["simulate", "--set", "guidance.mode=fnpg"]);
+    assert!(e.contains("did you mean \"fnpag\""), "{e}");
+    let e = err(&["simulate", "--set", "planet.name=nepture"]);
+    assert!(e.contains("did you mean \"neptune\""), "{e}");
+}
