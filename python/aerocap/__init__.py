@@ -38,13 +38,20 @@ BATCH_CASES = 1024
 
 
 def _toml_value(v: Any) -> str:
-    """A Python value as a TOML literal (the right-hand side of ``--set``)."""
+    """A Python value as a TOML literal (the right-hand side of ``--set``). NumPy scalars and
+    arrays (``np.float64``, ``np.int64``, ``np.arange(...)``) are taken as the Python numbers
+    and lists they hold."""
+    if hasattr(v, "tolist") and not isinstance(v, (str, bytes)):
+        v = v.tolist()
     if isinstance(v, bool):
         return "true" if v else "false"
-    if isinstance(v, (int, float)):
-        if isinstance(v, float) and v != v:
+    if isinstance(v, int):
+        return repr(int(v))
+    if isinstance(v, float):
+        v = float(v)
+        if v != v:
             return "nan"
-        if isinstance(v, float) and v in (float("inf"), float("-inf")):
+        if v in (float("inf"), float("-inf")):
             return "inf" if v > 0 else "-inf"
         return repr(v)
     if isinstance(v, str):

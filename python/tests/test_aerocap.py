@@ -192,3 +192,25 @@ def test_readme_pandas_example():
     exec(compile(block.group(1), "README.md", "exec"), env)
     pivot = env["pivot"]
     assert pivot.shape[0] > 0 and pivot.shape[1] > 0
+
+
+def test_numpy_scalars_and_arrays_are_numbers():
+    """Issue 24: np.float64 and np.int64 values (a loop over np.arange) and numpy arrays are
+    the numbers they hold: the same case as plain Python values, bit for bit."""
+    np = pytest.importorskip("numpy")
+    plain = aerocap.simulate(
+        overrides={"entry.flight_path_angle_deg": -11.5, "vehicle.max_bank_rate_deg_s": 15}
+    )
+    for fpa, rate in [(np.float64(-11.5), np.int64(15)), (np.arange(-11.5, -11.0, 1.0)[0], 15)]:
+        got = aerocap.simulate(
+            overrides={"entry.flight_path_angle_deg": fpa, "vehicle.max_bank_rate_deg_s": rate}
+        )
+        assert got == plain
+    schedule = aerocap.scenario(
+        overrides={
+            "guidance.mode": "bank-schedule",
+            "guidance.bank_schedule_time_s": np.array([0.0, 100.0]),
+            "guidance.bank_schedule_deg": np.array([70.0, 80.0]),
+        }
+    )
+    assert schedule["guidance"]["bank_schedule_deg"] == [70.0, 80.0]
