@@ -96,6 +96,7 @@ pub fn montecarlo(
         progress: report.progress()?,
         command_line: command_line(),
         stop_after_parts: None,
+        label: "montecarlo".into(),
     };
     let r = montecarlo::run(&s, &opts).map_err(|e| e.to_string())?;
     print_campaign("montecarlo", &r, report)

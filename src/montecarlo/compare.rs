@@ -90,6 +90,7 @@ pub fn compare(
     for (mode, sm) in modes.iter().zip(scenarios) {
         let mut om = o.clone();
         om.out = o.out.join(mode);
+        om.label = format!("compare {mode}");
         let r = run(&sm, &om)?;
         let stats = match r.stats {
             Some(st) => st,

@@ -29,6 +29,8 @@ pub struct McOptions {
     pub command_line: String,
     /// Test hook: stop (as if killed) after this many new parts, before the merge.
     pub stop_after_parts: Option<usize>,
+    /// What progress lines start with ("montecarlo"; compare names the law).
+    pub label: String,
 }
 
 impl McOptions {
@@ -46,6 +48,7 @@ impl McOptions {
             progress: ProgressMode::Quiet,
             command_line: String::new(),
             stop_after_parts: None,
+            label: "montecarlo".into(),
         }
     }
 }
@@ -166,7 +169,7 @@ pub fn run(s: &Scenario, o: &McOptions) -> Result<CampaignReport, CampaignError>
         progress: o.progress,
         command_line: o.command_line.clone(),
         stop_after_parts: o.stop_after_parts,
-        label: "montecarlo".into(),
+        label: o.label.clone(),
     };
     run_campaign(s, &src, identity(s, o)?, campaign_metadata(s, o), &opts)
 }

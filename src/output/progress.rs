@@ -127,12 +127,18 @@ fn report(
             let el = start.elapsed().as_secs_f64();
             let rate = n as f64 / el.max(1e-9);
             let left = total.saturating_sub(already + n) as f64 / rate;
-            eprintln!(
-                "{label}: {} / {total} cases ({:.1} %), {rate:.1} cases/s, ETA {}",
-                already + n,
-                100.0 * (already + n) as f64 / total.max(1) as f64,
-                eta(left)
-            );
+            if n == 0 && !finished {
+                // Nothing flown yet (the setup derives the guidance constants first): no
+                // rate and no ETA to state.
+                eprintln!("{label} (setting up the first part): {already} / {total} cases");
+            } else {
+                eprintln!(
+                    "{label}: {} / {total} cases ({:.1} %), {rate:.1} cases/s, ETA {}",
+                    already + n,
+                    100.0 * (already + n) as f64 / total.max(1) as f64,
+                    eta(left)
+                );
+            }
             last_line = Instant::now();
         }
         if finished {

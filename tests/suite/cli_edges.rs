@@ -387,3 +387,43 @@ fn cli_inputs_that_cannot_take_effect_or_look_wrong_are_refused() {
     let e = err(&["simulate", "--set", "planet.name=nepture"]);
     assert!(e.contains("did you mean \"neptune\""), "{e}");
 }
+
+/// Issue 24: compare's progress lines name the law they count, and a line before the first
+/// case has flown states that (no "0 / N ... ETA -").
+#[test]
+fn cli_compare_progress_names_the_law() {
+    let d = tmpdir("compare-progress");
+    let o = bin()
+        .args([
+            "compare",
+            "--modes",
+            "predguid,fnpag",
+            "--cases",
+            "200",
+            "--seed",
+            "1",
+        ])
+        .args(["--progress-every-s", "0.2", "--out"])
+        .arg(&d)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    let lines: Vec<&str> = err.lines().filter(|l| l.contains(" / 200 cases")).collect();
+    assert!(!lines.is_empty(), "{err}");
+    for law in ["predguid", "fnpag"] {
+        assert!(
+            lines
+                .iter()
+                .any(|l| l.starts_with(&format!("compare {law}: "))),
+            "{err}"
+        );
+    }
+    assert!(
+        lines
+            .iter()
+            .all(|l| l.starts_with("compare ") && !l.contains("ETA -")),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
