@@ -1253,3 +1253,94 @@ fn cli_histories_memory_is_bounded_by_the_window() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Issue 23, finding 2, with a real kill: a merge SIGKILLed while it writes (its temporary
+/// on disk) leaves no complete dataset; the same merge run again removes the dead merge's
+/// temporaries, completes, and equals the one-process run (rows and summary.json bytes).
+#[test]
+fn cli_merge_killed_midway_then_rerun_completes() {
+    let d = tmpdir("int-merge-kill");
+    // Histories make the merge long enough to be caught while it writes.
+    let shards: Vec<PathBuf> = (0..2).map(|k| d.join(format!("s{k}"))).collect();
+    for (k, s) in shards.iter().enumerate() {
+        run_ok(&mc(
+            s,
+            &[
+                "--cases",
+                "600",
+                "--seed",
+                "13",
+                "--histories",
+                "every:1",
+                "--shard",
+                &format!("{k}/2"),
+            ],
+        ));
+    }
+    let out = d.join("merged");
+    let args: Vec<String> = [
+        "merge",
+        "--quiet",
+        "--out",
+        path(&out),
+        path(&shards[0]),
+        path(&shards[1]),
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let temporary = |dir: &Path| {
+        std::fs::read_dir(dir)
+            .map(|r| {
+                r.flatten()
+                    .any(|e| e.file_name().to_string_lossy().contains(".aerocap-tmp-"))
+            })
+            .unwrap_or(false)
+    };
+    let mut killed = false;
+    for _ in 0..5 {
+        let _ = std::fs::remove_dir_all(&out);
+        let mut child = bin()
+            .args(&args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let t0 = Instant::now();
+        while !temporary(&out) && t0.elapsed() < Duration::from_secs(60) {
+            if child.try_wait().unwrap().is_some() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        if child.try_wait().unwrap().is_none() {
+            child.kill().unwrap();
+            let _ = child.wait();
+            killed = true;
+            break;
+        }
+    }
+    assert!(killed, "every merge finished before it could be killed");
+    assert!(temporary(&out), "the killed merge left its temporary");
+    assert!(
+        manifest(&out)["complete"] != true,
+        "a killed merge is not complete"
+    );
+    let o = bin().args(&args).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        !temporary(&out),
+        "the rerun left the dead merge's temporaries"
+    );
+    let one = d.join("one");
+    run_ok(&mc(
+        &one,
+        &["--cases", "600", "--seed", "13", "--histories", "every:1"],
+    ));
+    assert!(rows(&out.join("cases.parquet")) == rows(&one.join("cases.parquet")));
+    assert_eq!(
+        std::fs::read(out.join("summary.json")).unwrap(),
+        std::fs::read(one.join("summary.json")).unwrap()
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
