@@ -61,30 +61,6 @@ impl PartCases {
             columns,
         }
     }
-
-    /// Fly every group; outputs in part order. A case's result does not depend on the batch
-    /// it flies in (lanes are independent), so grouping leaves every bit as it was.
-    pub(crate) fn fly(
-        self,
-        n: usize,
-        done: &std::sync::atomic::AtomicU64,
-    ) -> Result<Vec<CaseOutput>, CampaignError> {
-        let mut outs: Vec<Option<CaseOutput>> = (0..n).map(|_| None).collect();
-        for g in self.groups {
-            let (o, _) = run_batch_observed(&g.cfg, &g.cases, Some(done));
-            for (pos, out) in g.positions.into_iter().zip(o) {
-                outs[pos] = Some(out);
-            }
-        }
-        outs.into_iter()
-            .enumerate()
-            .map(|(i, o)| {
-                o.ok_or_else(|| {
-                    CampaignError::Data(format!("case {i} of the part was in no group"))
-                })
-            })
-            .collect()
-    }
 }
 
 /// Most recorded cases (with their time histories, about 1 MB a case at the 0.5 s step)
@@ -100,8 +76,8 @@ type PendingCases = std::collections::VecDeque<(usize, CaseSpec)>;
 impl PartCases {
     /// Fly the part in windows (see [`HISTORY_WINDOW_CASES`]; one window without recorded
     /// cases); `on_window(first, outputs)` receives each window's outputs in part order with
-    /// their trajectories; the outputs returned have none. Results are those of [`Self::fly`]
-    /// bit for bit (a case's result does not depend on its batch).
+    /// their trajectories; the outputs returned have none. A case's result does not depend on
+    /// its batch (lanes are independent), so windows and groups leave every bit as it was.
     pub(crate) fn fly_windows(
         self,
         recorded: &[bool],
@@ -368,22 +344,22 @@ fn parquet_schema(path: &Path) -> Result<arrow::datatypes::SchemaRef, CampaignEr
         .map_err(|e| CampaignError::io(path, e))
 }
 
+/// Rows per batch read back from a part (one published row group per batch).
+const READ_BATCH_ROWS: usize = 1 << 16;
+
 /// The batches of a Parquet file, read as they are consumed.
 fn batch_reader(
     path: &Path,
 ) -> Result<parquet::arrow::arrow_reader::ParquetRecordBatchReader, CampaignError> {
     let f = std::fs::File::open(path).map_err(|e| CampaignError::io(path, e))?;
     ParquetRecordBatchReaderBuilder::try_new(f)
-        .and_then(|b| b.with_batch_size(1 << 14).build())
+        .and_then(|b| b.with_batch_size(READ_BATCH_ROWS).build())
         .map_err(|e| CampaignError::io(path, e))
 }
 
 fn read_batches(path: &Path) -> Result<Vec<RecordBatch>, CampaignError> {
-    let f = std::fs::File::open(path).map_err(|e| CampaignError::io(path, e))?;
-    let r = ParquetRecordBatchReaderBuilder::try_new(f)
-        .and_then(|b| b.with_batch_size(1 << 16).build())
-        .map_err(|e| CampaignError::io(path, e))?;
-    r.collect::<Result<Vec<_>, _>>()
+    batch_reader(path)?
+        .collect::<Result<Vec<_>, _>>()
         .map_err(|e| CampaignError::io(path, e))
 }
 

@@ -137,7 +137,7 @@ impl MemoryCampaign {
         let ids: Vec<u64> = (a..b).map(|j| self.shard.id(j)).collect();
         let mut part = self.source.build(&self.cfg, &ids, &|_| false)?;
         let mut cols = std::mem::take(&mut part.columns);
-        let outs = part.fly(ids.len(), &self.done)?;
+        let outs = part.fly_windows(&vec![false; ids.len()], &self.done, &mut |_, _| Ok(()))?;
         let sums: Vec<_> = outs.iter().map(|x| &x.summary).collect();
         cols.extend(crate::campaign::dataset::summary_columns(&sums));
         let batch = crate::output::columns_to_batch(cols).map_err(CampaignError::Data)?;

@@ -299,7 +299,6 @@ pub fn merge(
     identity.shard_index = 0;
     identity.shard_count = 1;
     identity.build_commit = BUILD_COMMIT.into();
-    std::fs::create_dir_all(out).map_err(|e| CampaignError::io(out, e))?;
     let lock = DirLock::acquire(out, command_line)?;
     let report = |stats, already_complete| MergeReport {
         out: out.to_path_buf(),
