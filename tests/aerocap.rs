@@ -35,6 +35,8 @@ mod validation_acceptance;
 mod validation_budget;
 #[path = "suite/validation_coast.rs"]
 mod validation_coast;
+#[path = "suite/validation_confidence.rs"]
+mod validation_confidence;
 #[path = "suite/validation_dispersed.rs"]
 mod validation_dispersed;
 #[path = "suite/validation_dynamics.rs"]

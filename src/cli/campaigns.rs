@@ -36,9 +36,9 @@ fn campaign_text(label: &str, r: &CampaignReport) -> String {
     if let Some(st) = &r.stats {
         let f = |x: Option<f64>| x.map_or("-".into(), |v| format!("{v:.1}"));
         t.push_str(&format!(
-            "{} cases: target match {:.2} %, captured {:.2} %; delta-V mean {} / p99 {} / CVaR99.9 {} m/s; apoapsis error p1 {} / p99 {} km; outcomes {:?}\n",
+            "{} cases: target match {}, captured {:.2} %; delta-V mean {} / p99 {} / CVaR99.9 {} m/s; apoapsis error p1 {} / p99 {} km; outcomes {:?}\n",
             st.cases,
-            100.0 * st.target_match_rate,
+            st.target_match_text(),
             100.0 * st.capture_rate,
             f(st.dv_total_m_s.mean),
             f(st.dv_total_m_s.p99),
@@ -47,6 +47,9 @@ fn campaign_text(label: &str, r: &CampaignReport) -> String {
             f(st.apoapsis_error_km.p99),
             st.outcome_counts
         ));
+        if let Some(line) = st.requirement_text() {
+            t.push_str(&format!("{line}\n"));
+        }
         if let Some(w) = &st.warning {
             t.push_str(&format!("WARNING: {}\n", w.message));
         }

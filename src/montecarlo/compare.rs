@@ -153,9 +153,9 @@ pub fn table_markdown(r: &CompareReport) -> String {
         let s = &l.stats;
         let _ = writeln!(
             md,
-            "| {} | {:.2} % ({} of {}) | {} / {} / {} / {} | {} / {} / {} | {} / {} | {} / {} | {} / {} |",
+            "| {} | {} ({} of {}) | {} / {} / {} / {} | {} / {} / {} | {} / {} | {} / {} | {} / {} |",
             l.mode,
-            100.0 * s.target_match_rate,
+            s.target_match_text(),
             s.target_matches,
             s.cases,
             f(s.dv_total_m_s.mean, 1),

@@ -11,6 +11,7 @@
 
 mod campaign;
 mod compare;
+pub mod confidence;
 mod draw;
 mod error;
 mod memory;

@@ -9,6 +9,7 @@
 //! budget). The same rows in the same order give the same bits, so a merge of shards
 //! reproduces a one-machine run's summary exactly.
 
+use super::confidence::{RateBounds, Requirement};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -235,8 +236,25 @@ pub struct McStats {
     pub cases: usize,
     pub captured: usize,
     pub capture_rate: f64,
+    /// Clopper-Pearson bounds of the capture rate: two-sided 95 %, one-sided 90 % lower.
+    #[serde(default)]
+    pub capture_rate_lower_95: f64,
+    #[serde(default)]
+    pub capture_rate_upper_95: f64,
+    #[serde(default)]
+    pub capture_rate_lower_90: f64,
     pub target_matches: usize,
     pub target_match_rate: f64,
+    #[serde(default)]
+    pub target_match_rate_lower_95: f64,
+    #[serde(default)]
+    pub target_match_rate_upper_95: f64,
+    #[serde(default)]
+    pub target_match_rate_lower_90: f64,
+    /// Whether the target matches show 99.73 % at 90 % confidence, and if not, how many
+    /// cases would with no more failures.
+    #[serde(default)]
+    pub target_match_requirement: Option<Requirement>,
     pub outcome_counts: BTreeMap<String, usize>,
     /// Apoapsis altitude minus target, km (captured cases).
     pub apoapsis_error_km: Percentiles,
@@ -251,6 +269,38 @@ pub struct McStats {
     /// When the target-match rate is below `LOW_MATCH_RATE`: the most common failure.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub warning: Option<MatchWarning>,
+}
+
+impl McStats {
+    /// The target-match rate with its bounds, in words: `99.70 % (95 % CI 99.51-99.83 %,
+    /// >= 99.55 % at 90 %)`.
+    pub fn target_match_text(&self) -> String {
+        format!(
+            "{:.2} % (95 % CI {:.2}-{:.2} %, >= {:.2} % at 90 %)",
+            100.0 * self.target_match_rate,
+            100.0 * self.target_match_rate_lower_95,
+            100.0 * self.target_match_rate_upper_95,
+            100.0 * self.target_match_rate_lower_90
+        )
+    }
+
+    /// The requirement line: whether 99.73 % at 90 % is shown, and the cases that would.
+    pub fn requirement_text(&self) -> Option<String> {
+        let r = self.target_match_requirement?;
+        Some(match r.cases_needed {
+            None => format!(
+                "shows {:.2} % target match at {:.0} % confidence",
+                100.0 * r.rate,
+                100.0 * r.confidence
+            ),
+            Some(n) => format!(
+                "does not show {:.2} % target match at {:.0} % confidence: {n} cases with no more failures than these {} would",
+                100.0 * r.rate,
+                100.0 * r.confidence,
+                self.cases - self.target_matches
+            ),
+        })
+    }
 }
 
 /// Below this target-match rate a campaign says so, with its most common failure.
@@ -348,12 +398,20 @@ impl StatsAccumulator {
     pub fn finish(self) -> McStats {
         let n = self.cases;
         let matches = self.counts.get("target_match").copied().unwrap_or(0);
+        let (cap, hit) = (RateBounds::of(self.captured, n), RateBounds::of(matches, n));
         McStats {
             cases: n,
             captured: self.captured,
             capture_rate: self.captured as f64 / n.max(1) as f64,
+            capture_rate_lower_95: cap.lower_95,
+            capture_rate_upper_95: cap.upper_95,
+            capture_rate_lower_90: cap.lower_90,
             target_matches: matches,
             target_match_rate: matches as f64 / n.max(1) as f64,
+            target_match_rate_lower_95: hit.lower_95,
+            target_match_rate_upper_95: hit.upper_95,
+            target_match_rate_lower_90: hit.lower_90,
+            target_match_requirement: Some(Requirement::of(matches, n)),
             outcome_counts: self.counts,
             apoapsis_error_km: self.apoapsis_error_km.finish(),
             dv_total_m_s: self.dv_total_m_s.finish(),

@@ -56,8 +56,12 @@ const CAMPAIGN: &str = "\
 
 const SUMMARY_JSON: &str = "\
 ## summary.json (`montecarlo`, `run --cases`, `merge`)
-`cases`, `captured`, `capture_rate`, `target_matches`, `target_match_rate`, `outcome_counts`, and
-percentile blocks (`count`, `mean`, `p1`, `p5`, `p50`, `p95`, `p99`, `cvar99_9`, `max`, `method`)
+`cases`, `captured`, `capture_rate`, `target_matches`, `target_match_rate`, `outcome_counts`;
+each rate's Clopper-Pearson bounds (`capture_rate_lower_95` / `_upper_95`, the two-sided 95 %
+interval, and `_lower_90`, the one-sided 90 % lower bound; the same for `target_match_rate`);
+`target_match_requirement` (`rate` 0.9973, `confidence` 0.9, `met`, and when not met
+`cases_needed`: the fewest cases whose 90 % lower bound reaches 99.73 % with no more failures
+than this campaign's; 852 with none); and percentile blocks (`count`, `mean`, `p1`, `p5`, `p50`, `p95`, `p99`, `cvar99_9`, `max`, `method`)
 for `apoapsis_error_km` (apoapsis - target, captured cases), `dv_total_m_s` (captured cases),
 `peak_g_load`, `peak_heat_flux_w_cm2`, `heat_load_kj_cm2`. `method` is `exact` up to 2^20 values
 per statistic: percentiles interpolate linearly between order statistics (numpy's and pandas'
