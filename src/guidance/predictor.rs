@@ -19,6 +19,7 @@
 //! that finishes is refilled at once from the queue (or with the follow-up its lane asks for).
 //! A prediction's result depends on its own inputs only, whatever it shares a vector with.
 
+use crate::guidance::derived::{resolve, Derived};
 use crate::scenario::rules::{check_table, Rule};
 use crate::scenario::{from_table, CoastKind, ScenarioError};
 use aerocap_kernels::actuator::{slew, BankLimits, BankState, Via};
@@ -65,21 +66,43 @@ pub struct Adaptive {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PredictorTable {
-    pub step_s: f64,
+    /// Fixed RK4 step where the air is thickest, or the first adaptive step, s ("auto": the
+    /// law's rule).
+    pub step_s: crate::guidance::derived::Auto,
     /// A prediction still inside after this counts as capture, s ("auto": the law's rule).
     pub max_time_s: crate::guidance::derived::Auto,
-    pub actuator_step_s: f64,
+    pub actuator_step_s: crate::guidance::derived::Auto,
     /// A prediction descending through this altitude ends as a crash (0: the surface), km.
     pub floor_altitude_km: f64,
     /// 0: fixed-step RK4 at `step_s`; > 0: adaptive Dormand-Prince 5(4) with this velocity
     /// error per step (km/s) and 1000 s times it as the position error (km).
     pub tolerance_km_s: f64,
     pub max_step_s: f64,
-    pub thin_density_kg_m3: f64,
-    pub thin_step_s: f64,
+    pub thin_density_kg_m3: crate::guidance::derived::Auto,
+    pub thin_step_s: crate::guidance::derived::Auto,
     /// p of the density-scaled step between them (0: `step_s` below the thin density,
     /// `thin_step_s` above; see [`StepTiers`]).
     pub density_step_exponent: f64,
+}
+
+/// The fixed step's rule with its "auto" keys resolved (see [`StepTiers`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepRule {
+    pub step_s: f64,
+    pub thin_density_kg_m3: f64,
+    pub thin_step_s: f64,
+    pub density_step_exponent: f64,
+}
+
+/// The values a law's predictor keys written "auto" take without a derivation (its tuned
+/// reference values), by key.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PredictorFallbacks {
+    pub max_time_s: f64,
+    pub step_s: f64,
+    pub actuator_step_s: f64,
+    pub thin_density_kg_m3: f64,
+    pub thin_step_s: f64,
 }
 
 /// One range per key of the predictor sub-table.
@@ -138,21 +161,53 @@ impl PredictorTable {
         ))
     }
 
+    /// The fixed step's rule, "auto" keys from `derived` (`fallback` without one).
+    pub fn step_rule(&self, derived: Option<&Derived>, fallback: &PredictorFallbacks) -> StepRule {
+        StepRule {
+            step_s: resolve(self.step_s, "predictor.step_s", derived, fallback.step_s),
+            thin_density_kg_m3: resolve(
+                self.thin_density_kg_m3,
+                "predictor.thin_density_kg_m3",
+                derived,
+                fallback.thin_density_kg_m3,
+            ),
+            thin_step_s: resolve(
+                self.thin_step_s,
+                "predictor.thin_step_s",
+                derived,
+                fallback.thin_step_s,
+            ),
+            density_step_exponent: self.density_step_exponent,
+        }
+    }
+
     /// The settings, the fixed step's tiers placed on the nominal `atmosphere` (None: no
-    /// tiers, `step_s` everywhere), the horizon `max_time_s` resolved.
+    /// tiers, `step_s` everywhere), "auto" keys from `derived` (`fallback` without one).
     pub fn settings(
         &self,
         atmosphere: Option<&AtmosphereModel>,
-        max_time_s: f64,
+        derived: Option<&Derived>,
+        fallback: &PredictorFallbacks,
     ) -> PredictorSettings {
+        let rule = self.step_rule(derived, fallback);
         let tiers = match atmosphere {
-            Some(a) if self.tolerance_km_s == 0.0 => StepTiers::new(self, a),
+            Some(a) if self.tolerance_km_s == 0.0 => StepTiers::new(&rule, a),
             _ => StepTiers::NONE,
         };
         PredictorSettings {
-            step_s: self.step_s,
-            max_time_s,
-            actuator_step_s: self.actuator_step_s,
+            step_s: rule.step_s,
+            max_time_s: resolve(
+                self.max_time_s,
+                "predictor.max_time_s",
+                derived,
+                fallback.max_time_s,
+            ),
+            actuator_step_s: resolve(
+                self.actuator_step_s,
+                "predictor.actuator_step_s",
+                derived,
+                fallback.actuator_step_s,
+            ),
             floor_altitude_km: self.floor_altitude_km,
             adaptive: (self.tolerance_km_s > 0.0).then_some(Adaptive {
                 velocity_tolerance_km_s: self.tolerance_km_s,
@@ -194,7 +249,7 @@ impl StepTiers {
         len: 0,
     };
 
-    fn new<A: DensityModel>(t: &PredictorTable, atmosphere: &A) -> StepTiers {
+    pub fn new<A: DensityModel>(t: &StepRule, atmosphere: &A) -> StepTiers {
         let mut tiers = StepTiers::NONE;
         if t.thin_density_kg_m3 <= 0.0 || t.thin_step_s <= t.step_s {
             return tiers;

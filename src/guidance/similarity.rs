@@ -198,3 +198,76 @@ pub fn density_fit(f: &Side) -> Vec<(&'static str, f64, String)> {
         ),
     ]
 }
+
+/// The predictor's fixed steps from the tuned reference's (`reference`: its `step_s`,
+/// `actuator_step_s`, `thin_step_s`, `thin_density_kg_m3`). RK4's error per step grows with the step times the
+/// rate at which the forces change, and along a pass that rate is how fast the vehicle
+/// crosses density scale heights, V / H; the steps keep the reference's h V / H at the
+/// bottoms of the two full-lift-up pull-ups (never longer than the reference's: its steps are
+/// the validated ones). The thin density, above which drag hardly acts, is where this
+/// vehicle's drag per unit speed, rho V / (2 beta), is the reference's at its thin density.
+/// Each is the reference's value when either nominal entry at full lift up does not exit.
+pub fn predictor_steps(
+    inp: &DeriveInputs,
+    reference: &crate::guidance::predictor::PredictorFallbacks,
+) -> Vec<(&'static str, f64, String)> {
+    let (f, r) = (&inp.flown, &inp.reference);
+    let (Some(hf), Some(hr)) = (f.facts.pull_up_altitude_km, r.facts.pull_up_altitude_km) else {
+        let why = "the reference's: the nominal entry at full lift up does not exit";
+        return vec![
+            ("predictor.step_s", reference.step_s, why.to_string()),
+            (
+                "predictor.actuator_step_s",
+                reference.actuator_step_s,
+                why.to_string(),
+            ),
+            (
+                "predictor.thin_step_s",
+                reference.thin_step_s,
+                why.to_string(),
+            ),
+            (
+                "predictor.thin_density_kg_m3",
+                reference.thin_density_kg_m3,
+                why.to_string(),
+            ),
+        ];
+    };
+    let (vf, vr) = (
+        f.facts.entry_relative_speed_km_s,
+        r.facts.entry_relative_speed_km_s,
+    );
+    let rate = (vf / f.scale_height_km(hf)) / (vr / r.scale_height_km(hr));
+    let scale = (1.0 / rate).min(1.0);
+    let step_why = |name: &str, v: f64| {
+        format!(
+            "the reference's {name} {v} s x {scale:.4}: min(1, the reference's V / H over this entry's), V / H = {:.4} x the reference's (entry speed over the density scale height at the bottom of the full-lift-up pull-up, {hf} km against {hr} km)",
+            rate
+        )
+    };
+    let beta = f.scenario.vehicle.ballistic_coefficient_kg_m2
+        / r.scenario.vehicle.ballistic_coefficient_kg_m2;
+    let thin = reference.thin_density_kg_m3 * beta * vr / vf;
+    vec![
+        ("predictor.step_s", reference.step_s * scale, step_why("step_s", reference.step_s)),
+        (
+            "predictor.actuator_step_s",
+            reference.actuator_step_s * scale,
+            step_why("actuator_step_s", reference.actuator_step_s),
+        ),
+        (
+            "predictor.thin_step_s",
+            reference.thin_step_s * scale,
+            step_why("thin_step_s", reference.thin_step_s),
+        ),
+        (
+            "predictor.thin_density_kg_m3",
+            thin,
+            format!(
+                "the reference's {} kg/m^3 x {beta:.4} (ballistic coefficient over the reference's) x {:.4} (the reference's entry speed over this one's): the same drag per unit speed",
+                reference.thin_density_kg_m3,
+                vr / vf
+            ),
+        ),
+    ]
+}

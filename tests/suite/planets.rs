@@ -51,16 +51,16 @@ fn validation_venus_atmosphere_is_the_venus_gram_table() {
 /// heat flux W/cm^2, peak g). Re-pinned (issue 21) with the derived guidance constants (the
 /// setup layer: plan banks from stress cases, two scan steps back from their edge; the
 /// predictive lateral logic), the aim at each corridor's centre, and Uranus's new entry at
-/// 28 km/s.
+/// 28 km/s; again with the predictor's actuator step scaled by V / H.
 fn reference_case(name: &str, text: &str, pinned: (f64, f64, f64)) {
     let s = parse_with_overrides(Some(text), &[]).unwrap();
     let out = run(&s, false).summary;
     println!(
-        "{name}: {} at {:.1} km, {:.2} g, {:.1} W/cm^2, delta-V {:.1} m/s",
+        "{name}: {} at {:?} km, {:?} W/cm^2, {:?} g, delta-V {:.1} m/s",
         out.outcome.as_str(),
         out.apoapsis_altitude_km.unwrap_or(f64::NAN),
-        out.peak_g_load,
         out.peak_heat_flux_w_cm2,
+        out.peak_g_load,
         out.dv_total_m_s.unwrap_or(f64::NAN)
     );
     assert_eq!(out.outcome, Outcome::TargetMatch, "{name}");
@@ -87,7 +87,7 @@ fn regression_venus_reference_case_captures_with_fnpag() {
     reference_case(
         "Venus",
         VENUS,
-        (2001.936698559678, 205.67358859956795, 5.269685172559916),
+        (2001.7162319573372, 205.67294648791628, 5.269554536924535),
     );
 }
 
@@ -109,7 +109,7 @@ fn regression_earth_reference_case_captures_with_fnpag() {
     reference_case(
         "Earth",
         EARTH,
-        (499.6945093039676, 115.12113739257221, 1.7066325599585432),
+        (498.77585555049427, 115.12113739257221, 1.7066325599585432),
     );
 }
 
@@ -131,7 +131,7 @@ fn regression_uranus_reference_case_captures_with_fnpag() {
     reference_case(
         "Uranus",
         URANUS,
-        (499883.1302420589, 773.0453441783079, 5.319370676503071),
+        (500004.5237591219, 773.0453441783079, 5.319370573623757),
     );
 }
 
@@ -140,7 +140,7 @@ fn regression_neptune_reference_case_captures_with_fnpag() {
     reference_case(
         "Neptune",
         NEPTUNE,
-        (430116.7666581069, 1343.0238313197347, 7.516389270505594),
+        (430074.7731839707, 1343.0238313197347, 7.516389270505594),
     );
 }
 

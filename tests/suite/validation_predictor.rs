@@ -15,28 +15,60 @@ use aerocap::guidance::predictor::{
 use aerocap::kernels::{BankLimits, Dynamics};
 use aerocap::simulate::case_from_scenario;
 
-/// States every 25 s of closed-loop passes over the corridor (inside the atmosphere, load
-/// above 0.05 g): speeds 5.5-6.5 km/s, angles over the capturable band.
-fn sample_states(law: &str) -> Vec<([f64; 3], [f64; 3], f64)> {
-    let s = scenario(&[
-        &format!("guidance.mode={law}"),
-        "vehicle.max_bank_rate_deg_s=15",
-    ]);
+/// A corridor to sample: the scenario's `--set` keys, entry speeds (inertial, km/s) and
+/// angles (deg), and the highest altitude of a sampled state (km).
+struct Corridor<'a> {
+    /// A scenario file under the embedded default (None: the default alone).
+    file: Option<&'a str>,
+    sets: Vec<String>,
+    speeds_km_s: &'a [f64],
+    angles_deg: &'a [f64],
+    top_altitude_km: f64,
+}
+
+impl Corridor<'_> {
+    /// The thesis corridor: speeds 5.5-6.5 km/s, angles over the capturable band.
+    fn thesis(law: &str) -> Corridor<'static> {
+        Corridor {
+            file: None,
+            sets: vec![
+                format!("guidance.mode={law}"),
+                "vehicle.max_bank_rate_deg_s=15".into(),
+            ],
+            speeds_km_s: &[5.5, 6.0, 6.5],
+            angles_deg: &[-17.0, -15.0, -13.0, -11.5],
+            top_altitude_km: 120.0,
+        }
+    }
+
+    fn scenario(&self) -> aerocap::scenario::Scenario {
+        let text = self
+            .file
+            .map(|f| std::fs::read_to_string(f).expect("scenario file"));
+        aerocap::scenario::parse_with_overrides(text.as_deref(), &self.sets)
+            .unwrap_or_else(|e| panic!("test scenario rejected: {e}"))
+    }
+}
+
+/// States every `every_s` of closed-loop passes over the corridor (inside the atmosphere,
+/// load above 0.05 g).
+fn sample_states(c: &Corridor, every_s: f64) -> Vec<([f64; 3], [f64; 3], f64)> {
+    let s = c.scenario();
     let cfg = config(&s);
     let mut cases = vec![];
-    for v in [5.5, 6.0, 6.5] {
-        for g in [-17.0, -15.0, -13.0, -11.5] {
-            let mut c = s.clone();
-            c.entry.inertial_speed_km_s = Some(v);
-            c.entry.flight_path_angle_deg = g;
-            cases.push(case_from_scenario(&c, &cfg, true));
+    for &v in c.speeds_km_s {
+        for &g in c.angles_deg {
+            let mut e = s.clone();
+            e.entry.inertial_speed_km_s = Some(v);
+            e.entry.flight_path_angle_deg = g;
+            cases.push(case_from_scenario(&e, &cfg, true));
         }
     }
     let mut out = vec![];
     for o in run_batch(&cfg, &cases) {
         let tr = o.trajectory.unwrap();
-        for r in tr.rows.iter().filter(|r| r.time_s % 25.0 == 0.0) {
-            if r.altitude_km < 120.0 && r.g_load > 0.05 {
+        for r in tr.rows.iter().filter(|r| r.time_s % every_s == 0.0) {
+            if r.altitude_km < c.top_altitude_km && r.g_load > 0.05 {
                 out.push((
                     [r.x_km, r.y_km, r.z_km],
                     [r.vx_km_s, r.vy_km_s, r.vz_km_s],
@@ -48,12 +80,12 @@ fn sample_states(law: &str) -> Vec<([f64; 3], [f64; 3], f64)> {
     out
 }
 
-fn jobs(states: &[([f64; 3], [f64; 3], f64)]) -> Vec<Job> {
+fn jobs(states: &[([f64; 3], [f64; 3], f64)], s: &aerocap::scenario::Scenario) -> Vec<Job> {
     let model = VehicleModel {
         density_scale: 1.0,
         density_gradient_per_km: 0.0,
-        lift_to_drag: 1.5,
-        ballistic_coefficient_kg_m2: 1025.0,
+        lift_to_drag: s.vehicle.lift_to_drag,
+        ballistic_coefficient_kg_m2: s.vehicle.ballistic_coefficient_kg_m2,
     };
     let profiles = [
         BankProfile::constant(30f64.to_radians()),
@@ -77,13 +109,70 @@ fn jobs(states: &[([f64; 3], [f64; 3], f64)]) -> Vec<Job> {
 }
 
 fn check_law(law: &str, bound_km: f64, rel_bound: f64) {
-    let reference_step_s = 0.5;
-    let s = scenario(&[
-        &format!("guidance.mode={law}"),
-        "vehicle.max_bank_rate_deg_s=15",
-    ]);
+    let c = Corridor::thesis(law);
+    let s = c.scenario();
     let cfg: RunConfig = config(&s);
     let settings = cfg.guidance.as_ref().unwrap().predictor();
+    let js = jobs(&sample_states(&c, 25.0), &s);
+    let w = compare(&cfg, &settings, &js, 0.5, bound_km);
+    println!("{law}: {w}");
+    w.assert_within(bound_km, rel_bound, 0.99);
+}
+
+/// A predictor setting against a fine fixed step: what [`compare`] found.
+struct Worst {
+    law_predictions: usize,
+    compared: usize,
+    ill: usize,
+    worst_km: f64,
+    worst_rel: f64,
+    same_class: usize,
+    lane_steps: u64,
+    reference_lane_steps: u64,
+    reference_step_s: f64,
+}
+
+impl std::fmt::Display for Worst {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(
+            f,
+            "vs {} s RK4: {} predictions, {} compared ({} where the reference is not converged left out): worst apoapsis difference {:.4} km (below 2,000 km), {:.2e} relative (above); same end class {}; lane-steps {} (reference: {}) = {:.1} %",
+            self.reference_step_s,
+            self.law_predictions,
+            self.compared,
+            self.ill,
+            self.worst_km,
+            self.worst_rel,
+            self.same_class,
+            self.lane_steps,
+            self.reference_lane_steps,
+            100.0 * self.lane_steps as f64 / self.reference_lane_steps as f64
+        )
+    }
+}
+
+impl Worst {
+    fn assert_within(&self, bound_km: f64, rel_bound: f64, same_class_fraction: f64) {
+        assert!(self.compared > 100, "{}", self.compared);
+        assert!(self.ill < self.compared, "{self}");
+        assert!(self.worst_km < bound_km, "{self}");
+        assert!(self.worst_rel < rel_bound, "{self}");
+        assert!(
+            self.same_class as f64 >= same_class_fraction * self.law_predictions as f64,
+            "{self}"
+        );
+    }
+}
+
+/// `settings` on `js` against `reference_step_s` RK4 (and that reference against half its
+/// step, to leave out what it does not resolve to half of `bound_km`).
+fn compare(
+    cfg: &RunConfig,
+    settings: &PredictorSettings,
+    js: &[Job],
+    reference_step_s: f64,
+    bound_km: f64,
+) -> Worst {
     let dy = Dynamics {
         planet: cfg.planet,
         atmosphere: &cfg.atmosphere,
@@ -95,7 +184,6 @@ fn check_law(law: &str, bound_km: f64, rel_bound: f64) {
         max_rate_rad_s: 15f64.to_radians(),
         max_accel_rad_s2: 0.0,
     };
-    let js = jobs(&sample_states(law));
     let fine = PredictorSettings {
         step_s: reference_step_s,
         max_time_s: settings.max_time_s,
@@ -106,14 +194,14 @@ fn check_law(law: &str, bound_km: f64, rel_bound: f64) {
         coast: aerocap::scenario::CoastKind::Zonal,
         coast_steps: aerocap::kernels::coast::PREDICTOR_COAST_STEPS,
     };
-    let (reference, rc) = predict_all(&dy, &fine, limits, 4, &js);
+    let (reference, rc) = predict_all(&dy, &fine, limits, 4, js);
     let half = PredictorSettings {
         step_s: 0.5 * reference_step_s,
         actuator_step_s: 0.5 * reference_step_s,
         ..fine
     };
-    let (check, _) = predict_all(&dy, &half, limits, 4, &js);
-    let (got, gc) = predict_all(&dy, &settings, limits, 4, &js);
+    let (check, _) = predict_all(&dy, &half, limits, 4, js);
+    let (got, gc) = predict_all(&dy, settings, limits, 4, js);
     let mut ill = 0;
     // Within the bound up to 2,000 km of apoapsis (the targeting range of every reference
     // case); beyond, the apoapsis amplifies an exit-speed error as a^2, so the bound is
@@ -145,21 +233,77 @@ fn check_law(law: &str, bound_km: f64, rel_bound: f64) {
             }
         }
     }
-    println!(
-        "{law} vs {reference_step_s} s RK4: {} predictions, {compared} compared ({ill} where the reference is not converged left out): worst apoapsis difference {worst:.4} km (below 2,000 km), {worst_rel:.2e} relative (above); same end class {same_class}; lane-steps {} (reference: {}) = {:.1} % ",
-        js.len(),
-        gc.lane_steps,
-        rc.lane_steps,
-        100.0 * gc.lane_steps as f64 / rc.lane_steps as f64
-    );
-    assert!(compared > 100, "{compared}");
-    assert!(ill < compared, "{ill} ill-conditioned, {compared} compared");
-    assert!(worst < bound_km, "{law}: {worst} km");
-    assert!(worst_rel < rel_bound, "{law}: {worst_rel} relative");
+    Worst {
+        law_predictions: js.len(),
+        compared,
+        ill,
+        worst_km: worst,
+        worst_rel,
+        same_class,
+        lane_steps: gc.lane_steps,
+        reference_lane_steps: rc.lane_steps,
+        reference_step_s,
+    }
+}
+
+#[test]
+fn validation_predictor_step_follows_the_vehicle() {
+    // Issue 21: PredGuid's fixed step was the thesis vehicle's (4 s, 20 s in thin air) on
+    // every vehicle. A high-L/D vehicle at Venus (L/D 1.03, 318 kg/m^2, 11.26 km/s: one of
+    // the generated missions) crosses density scale heights 5.4 times as fast, and from its
+    // lift-down states the 4 s predictions came out hyperbolic where the truth plunged
+    // (time limits on 15 of 25 angles of its sweep). The derived step
+    // (guidance::similarity::predictor_steps: the thesis's step x V / H) against a 0.1 s
+    // RK4 (the thesis's 0.5 s at this V / H), from states every 5 s of closed-loop passes
+    // over its corridor (measured: 0.19 km, 8.4e-5, every end class; the thesis's steps
+    // 50 km, 5.2e-3 and 120 of 628 end classes different; the derived step with the
+    // thesis's 0.5 s while the actuator slews: 3.9 km): the thesis's bounds scaled by the band (0.5 km of +-50 km below
+    // 2,000 km of apoapsis, 2.5e-4 relative above), the same end class in 99 % of the
+    // predictions; the thesis's steps fail them.
+    let c = Corridor {
+        file: Some("data/scenarios/venus_reference.toml"),
+        sets: [
+            "guidance.mode=predguid",
+            "entry.inertial_speed_km_s=11.26",
+            "vehicle.lift_to_drag=1.03",
+            "vehicle.ballistic_coefficient_kg_m2=318",
+            "target.apoapsis_tolerance_km=51",
+            "entry.flight_path_angle_deg=-6.17",
+        ]
+        .map(String::from)
+        .to_vec(),
+        speeds_km_s: &[11.26],
+        angles_deg: &[-6.7, -6.4, -6.1, -5.8],
+        top_altitude_km: 150.0,
+    };
+    let s = c.scenario();
+    let cfg: RunConfig = config(&s);
+    let derived = cfg.guidance.as_ref().unwrap().predictor();
+    let js = jobs(&sample_states(&c, 5.0), &s);
+    let bound_km = 0.5 * s.target.apoapsis_tolerance_km / 50.0;
+    let w = compare(&cfg, &derived, &js, 0.1, bound_km);
+    println!("derived ({} s): {w}", derived.step_s);
+    // The thesis's steps (the table's "auto" keys at their thesis values, no derivation).
+    let table = aerocap::guidance::predictor::PredictorTable::parse(
+        "guidance.predguid",
+        s.guidance.law_table("predguid").expect("predguid table"),
+    )
+    .unwrap();
+    let thesis = PredictorSettings {
+        max_time_s: derived.max_time_s,
+        ..table.settings(
+            Some(&cfg.atmosphere),
+            None,
+            &aerocap::guidance::predguid::thesis::PREDICTOR,
+        )
+    };
+    let t = compare(&cfg, &thesis, &js, 0.1, bound_km);
+    println!("thesis ({} s): {t}", thesis.step_s);
     assert!(
-        same_class as f64 >= 0.99 * js.len() as f64,
-        "{same_class} of {}",
-        js.len()
+        t.worst_km >= bound_km
+            || t.worst_rel >= 2.5e-4
+            || (t.same_class as f64) < 0.99 * js.len() as f64,
+        "the thesis's steps meet the bounds too: {t}"
     );
 }
 
@@ -199,7 +343,11 @@ fn validation_density_scaled_step_follows_its_rule() {
         "guidance.predguid",
         s.guidance.law_table("predguid").expect("predguid table"),
     )
-    .unwrap();
+    .unwrap()
+    .step_rule(
+        cfg.derived.as_ref(),
+        &aerocap::guidance::predguid::thesis::PREDICTOR,
+    );
     let tiers = cfg.guidance.as_ref().unwrap().predictor().tiers;
     assert!(
         table.density_step_exponent > 0.0 && tiers.len >= 2,

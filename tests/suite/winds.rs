@@ -95,7 +95,9 @@ fn regression_predguid_captures_in_a_zonal_wind() {
     assert!(a != still.apoapsis_altitude_km.unwrap());
     assert!(rel(a, PINNED_WIND_APOAPSIS_KM) < 1e-9, "{a}");
 }
-const PINNED_WIND_APOAPSIS_KM: f64 = 498.0199970997637;
+// Re-pinned when the predictor's steps began to follow V / H (the wind moves the
+// full-lift-up pull-up, and with it the derived step slightly below the thesis's 4 s).
+const PINNED_WIND_APOAPSIS_KM: f64 = 498.1474362529757;
 
 #[test]
 fn validation_wind_scale_draws_are_normal_factors() {

@@ -3,7 +3,7 @@
 
 use super::params::reference;
 use crate::guidance::derived::Derived;
-use crate::guidance::similarity::{density_fit, horizon_s, DeriveInputs};
+use crate::guidance::similarity::{density_fit, horizon_s, predictor_steps, DeriveInputs};
 
 pub fn derive(inp: &DeriveInputs) -> Derived {
     let (f, r) = (&inp.flown, &inp.reference);
@@ -27,6 +27,9 @@ pub fn derive(inp: &DeriveInputs) -> Derived {
         ),
     );
     for (k, v, why) in density_fit(f) {
+        d.insert(k, v, why);
+    }
+    for (k, v, why) in predictor_steps(inp, &reference::PREDICTOR) {
         d.insert(k, v, why);
     }
     let (h, why) = horizon_s(inp, reference::PREDICTOR_MAX_TIME_S);

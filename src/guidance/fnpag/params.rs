@@ -19,6 +19,7 @@ pub enum LateralMode {
 /// The values of the keys written "auto" for the thesis vehicle's thesis-band case (what a
 /// scenario only checked, not flown, carries; data/guidance/fnpag.toml).
 pub mod reference {
+    use crate::guidance::predictor::PredictorFallbacks;
     /// The phase-2 plan bank that flies the thesis vehicle (L/D 1.5) under the default
     /// dispersions (data file), deg.
     pub const SIGMA_D_DEG: f64 = 100.0;
@@ -28,6 +29,15 @@ pub mod reference {
     pub const LATERAL_MARGIN: f64 = 0.1;
     /// Prediction horizon for the thesis vehicle's skims (data file), s.
     pub const PREDICTOR_MAX_TIME_S: f64 = 3000.0;
+    /// The adaptive predictor's first step and its (unused) fixed-step tiers for the thesis
+    /// vehicle (data file).
+    pub const PREDICTOR: PredictorFallbacks = PredictorFallbacks {
+        max_time_s: PREDICTOR_MAX_TIME_S,
+        step_s: 4.0,
+        actuator_step_s: 0.5,
+        thin_density_kg_m3: 0.0,
+        thin_step_s: 12.0,
+    };
 }
 
 /// The table as written (user units).
@@ -252,15 +262,9 @@ impl FnpagParams {
             ),
             lateral_inclination_tolerance_rad: g.lateral_inclination_tolerance_deg.to_radians(),
             predictive_lateral_period_s: g.predictive_lateral_period_s,
-            predictor: g.predictor.settings(
-                ctx.atmosphere,
-                resolve(
-                    g.predictor.max_time_s,
-                    "predictor.max_time_s",
-                    d,
-                    reference::PREDICTOR_MAX_TIME_S,
-                ),
-            ),
+            predictor: g
+                .predictor
+                .settings(ctx.atmosphere, d, &reference::PREDICTOR),
             target_apoapsis_altitude_km: s.target.apoapsis_altitude_km,
             target_periapsis_altitude_km: s.target.periapsis_altitude_km,
             mu_km3_s2: s.planet.mu_km3_s2,

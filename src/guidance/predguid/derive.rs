@@ -5,7 +5,9 @@
 
 use super::params::thesis;
 use crate::guidance::derived::Derived;
-use crate::guidance::similarity::{density_fit, horizon_s, round_altitude, DeriveInputs, Side};
+use crate::guidance::similarity::{
+    density_fit, horizon_s, predictor_steps, round_altitude, DeriveInputs, Side,
+};
 
 /// The cruise altitude and why: where holding altitude at the entry speed takes the thesis
 /// vehicle's fraction of its lift at its 34 km cruise (a vehicle with less lift per drag, or
@@ -119,6 +121,9 @@ pub fn derive(inp: &DeriveInputs) -> Derived {
             if tail.abs() > limit { "more than" } else { "at most" }
         ),
     );
+    for (k, v, why) in predictor_steps(inp, &thesis::PREDICTOR) {
+        d.insert(k, v, why);
+    }
     let (h, why) = horizon_s(inp, thesis::PREDICTOR_MAX_TIME_S);
     d.insert("predictor.max_time_s", h, why);
     d

@@ -18,7 +18,7 @@ mod params;
 
 pub use corrector::{Corrector, Step};
 pub use lane::{Phase, PredGuidLane};
-pub use params::{PredGuidParams, RULES};
+pub use params::{thesis, PredGuidParams, RULES};
 
 use super::law::{GuidanceLaw, LaneGuidance, LaneStart};
 use super::predictor::PredictorSettings;

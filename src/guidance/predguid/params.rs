@@ -26,6 +26,7 @@ pub enum EnergyManagement {
 /// The thesis vehicle's values of the keys written "auto" (the rules' anchors, and what a
 /// scenario that is only checked, not flown, carries): data/guidance/predguid.toml.
 pub mod thesis {
+    use crate::guidance::predictor::PredictorFallbacks;
     /// Thesis 3.3 (Fuhry 1988): constant-altitude cruise, km.
     pub const CRUISE_ALTITUDE_KM: f64 = 34.0;
     /// This project's altitude loop for the thesis vehicle (data file), rad/s.
@@ -41,6 +42,15 @@ pub mod thesis {
     pub const PHASE_CHECK_TOLERANCE_KM: f64 = 50.0;
     /// Prediction horizon for the thesis vehicle's ~650 s pass (data file), s.
     pub const PREDICTOR_MAX_TIME_S: f64 = 1500.0;
+    /// The predictor's fixed step for the thesis vehicle (data file): 4 s in the dense air,
+    /// 20 s above 3e-6 kg/m^3.
+    pub const PREDICTOR: PredictorFallbacks = PredictorFallbacks {
+        max_time_s: PREDICTOR_MAX_TIME_S,
+        step_s: 4.0,
+        actuator_step_s: 0.5,
+        thin_density_kg_m3: 3.0e-6,
+        thin_step_s: 20.0,
+    };
 }
 
 /// The table as written (user units).
@@ -296,15 +306,7 @@ impl PredGuidParams {
             max_corrector_iterations: g.max_corrector_iterations,
             smart_guess_step_rad: g.smart_guess_step_deg.to_radians(),
             capture_march_cos_step: g.capture_march_cos_step,
-            predictor: g.predictor.settings(
-                ctx.atmosphere,
-                resolve(
-                    g.predictor.max_time_s,
-                    "predictor.max_time_s",
-                    d,
-                    thesis::PREDICTOR_MAX_TIME_S,
-                ),
-            ),
+            predictor: g.predictor.settings(ctx.atmosphere, d, &thesis::PREDICTOR),
             lateral_margin: resolve(
                 g.lateral_margin,
                 "lateral_margin",
