@@ -31,6 +31,8 @@ mod predguid_parts;
 mod regression;
 #[path = "suite/validation_acceptance.rs"]
 mod validation_acceptance;
+#[path = "suite/validation_arrival.rs"]
+mod validation_arrival;
 #[path = "suite/validation_budget.rs"]
 mod validation_budget;
 #[path = "suite/validation_coast.rs"]

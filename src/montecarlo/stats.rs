@@ -293,12 +293,19 @@ impl McStats {
                 100.0 * r.rate,
                 100.0 * r.confidence
             ),
-            Some(n) => format!(
-                "does not show {:.2} % target match at {:.0} % confidence: {n} cases with no more failures than these {} would",
-                100.0 * r.rate,
-                100.0 * r.confidence,
-                self.cases - self.target_matches
-            ),
+            Some(n) => {
+                let failures = self.cases - self.target_matches;
+                format!(
+                    "does not show {:.2} % target match at {:.0} % confidence: {n} cases would, {}",
+                    100.0 * r.rate,
+                    100.0 * r.confidence,
+                    if failures == 0 {
+                        "none failing".to_string()
+                    } else {
+                        format!("with no more than these {failures} failing")
+                    }
+                )
+            }
         })
     }
 }

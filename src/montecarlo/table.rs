@@ -17,7 +17,7 @@ use super::campaign::{
 use super::error::CampaignError;
 use crate::engine::RunConfig;
 use crate::output::{standard_metadata, Column, ProgressMode, BUILD_COMMIT};
-use crate::scenario::{apply_override, from_table, validate, Scenario};
+use crate::scenario::{apply_override, scenario_from_table, validate, Scenario};
 use crate::simulate::case_from_scenario;
 use crate::store::{scenario_sha256, sha256_file, Identity};
 use arrow::array::{
@@ -263,7 +263,7 @@ impl CaseTable {
                     .map_err(|e| CampaignError::Input(format!("case table row {r}: {e}")))?;
             }
         }
-        let s: Scenario = from_table("", t)
+        let s = scenario_from_table(t)
             .map_err(|e| CampaignError::Input(format!("case table row {r}: {e}")))?;
         validate(&s).map_err(|e| CampaignError::Input(format!("case table row {r}: {e}")))?;
         Ok(s)

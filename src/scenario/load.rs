@@ -128,6 +128,7 @@ pub fn parse_with_overrides(
     // What the defaults and the planet file say, before the user's layers.
     let layered = base.clone();
     if let Some(u) = user {
+        super::arrival::replace_below(&mut base, &u);
         merge(&mut base, u, "")?;
     }
     for arg in sets {
@@ -137,10 +138,18 @@ pub fn parse_with_overrides(
         // Names are case-insensitive ("Mars" flies mars).
         p.insert("name".into(), toml::Value::String(name.clone()));
     }
-    let scenario: Scenario = from_table("", base)?;
+    let scenario = scenario_from_table(base)?;
     user_keys.check(&scenario, &layered)?;
     validate(&scenario)?;
     Ok(scenario)
+}
+
+/// The scenario of a merged table, its arrival speed resolved (`super::arrival`); not yet
+/// range-checked.
+pub fn scenario_from_table(table: toml::Table) -> Result<Scenario, ScenarioError> {
+    let mut s: Scenario = from_table("", table)?;
+    super::arrival::resolve(&mut s.entry, &s.planet)?;
+    Ok(s)
 }
 
 fn unknown_key(key: &str, table: &toml::Table) -> ScenarioError {
@@ -177,6 +186,9 @@ pub fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), Scenario
         Err(_) => toml::Value::String(raw.to_string()),
     };
     let (last, path) = parts.split_last().expect("two or more parts");
+    if let (["entry"], Some(toml::Value::Table(entry))) = (path, table.get_mut("entry")) {
+        super::arrival::replace_keys(entry, std::iter::once(*last));
+    }
     let mut t = table;
     for (i, p) in path.iter().enumerate() {
         let here = parts[..=i].join(".");

@@ -3,6 +3,7 @@
 //! `--set section.key=value` overrides are applied, then the whole is checked (unknown keys,
 //! types, ranges). Every error names the field, its value and the allowed range.
 
+pub mod arrival;
 mod dispersions;
 mod error;
 mod load;
@@ -12,7 +13,10 @@ pub mod validate;
 
 pub use dispersions::{check_nominal, physical_ranges, PhysicalRange, MAX_TRUNCATED_FRACTION};
 pub use error::ScenarioError;
-pub use load::{apply_override, from_table, load, parse_with_overrides, DEFAULT_SCENARIO_TOML};
+pub use load::{
+    apply_override, from_table, load, parse_with_overrides, scenario_from_table,
+    DEFAULT_SCENARIO_TOML,
+};
 pub use user_keys::SHALLOWEST_ENTRY_FPA_DEG;
 pub use validate::validate;
 
@@ -208,6 +212,10 @@ pub struct Entry {
     pub inertial_speed_km_s: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub relative_speed_km_s: Option<f64>,
+    /// Hyperbolic excess speed of the arrival, km/s: when set, the interface speed of the
+    /// frame flown follows from it (`arrival`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub v_infinity_km_s: Option<f64>,
     pub flight_path_angle_deg: f64,
     pub heading_deg: f64,
     pub latitude_deg: f64,
@@ -224,8 +232,10 @@ impl Entry {
         }
     }
 
-    /// Set the entry speed of the convention the scenario flies.
+    /// Set the entry speed of the convention the scenario flies (an arrival speed it came
+    /// from no longer holds).
     pub fn set_speed_km_s(&mut self, speed_km_s: f64) {
+        self.v_infinity_km_s = None;
         match self.frame {
             EntryFrame::Relative => self.relative_speed_km_s = Some(speed_km_s),
             _ => self.inertial_speed_km_s = Some(speed_km_s),
