@@ -8,18 +8,38 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     restore_sigpipe();
+    // With --json every outcome is one JSON document on stdout, errors included.
+    let json = std::env::args_os().any(|a| a == "--json");
     if let Err(e) = check_utf8_args() {
-        eprintln!("error: {e}");
-        return ExitCode::from(2);
+        return fail(json, &cli::CliError::Usage(e));
     }
-    let args = cli::args::Cli::parse();
+    let args = match cli::args::Cli::try_parse() {
+        Ok(a) => a,
+        Err(e) if json && e.use_stderr() => {
+            let text = e.to_string();
+            let first = text
+                .lines()
+                .next()
+                .unwrap_or("")
+                .trim_start_matches("error: ");
+            return fail(json, &cli::CliError::Usage(first.to_string()));
+        }
+        Err(e) => e.exit(),
+    };
     match cli::dispatch(args.cmd) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {}", e.replace('\n', " "));
-            ExitCode::from(2)
-        }
+        Err(e) => fail(json, &e),
     }
+}
+
+/// Report `e` (one line on stderr, or one JSON object on stdout with `--json`) and exit 2.
+fn fail(json: bool, e: &cli::CliError) -> ExitCode {
+    if json {
+        println!("{}", e.to_json());
+    } else {
+        eprintln!("error: {}", e.to_string().replace('\n', " "));
+    }
+    ExitCode::from(2)
 }
 
 /// Rust ignores SIGPIPE, so a write to a closed pipe (`aerocap scenario | head -3`) fails

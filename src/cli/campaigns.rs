@@ -70,9 +70,22 @@ fn campaign_text(label: &str, r: &CampaignReport) -> String {
     t
 }
 
+/// With `--json`: `summary.json`'s layout (the statistics at the top level, when the
+/// campaign finished), the run's facts under `"run"`.
+fn campaign_json(r: &CampaignReport) -> Result<serde_json::Value, serde_json::Error> {
+    let mut run = serde_json::to_value(r)?;
+    let stats = run.as_object_mut().and_then(|o| o.remove("stats"));
+    let mut top = match stats {
+        Some(serde_json::Value::Object(m)) => m,
+        _ => serde_json::Map::new(),
+    };
+    top.insert("run".into(), run);
+    Ok(serde_json::Value::Object(top))
+}
+
 fn print_campaign(label: &str, r: &CampaignReport, report: ReportArgs) -> CliResult {
     if report.json {
-        print_json(r)
+        print_json(&campaign_json(r)?)
     } else {
         print!("{}", campaign_text(label, r));
         Ok(())
@@ -101,7 +114,7 @@ pub fn montecarlo(
         stop_after_parts: None,
         label: "montecarlo".into(),
     };
-    let r = montecarlo::run(&s, &opts).map_err(|e| e.to_string())?;
+    let r = montecarlo::run(&s, &opts)?;
     print_campaign("montecarlo", &r, report)
 }
 
@@ -123,13 +136,12 @@ pub fn run_cases(
         progress: report.progress()?,
         command_line: command_line(),
     };
-    let r = montecarlo::run_table(&s, &opts).map_err(|e| e.to_string())?;
+    let r = montecarlo::run_table(&s, &opts)?;
     print_campaign("run", &r, report)
 }
 
 pub fn merge(out: &Path, shards: &[PathBuf], overwrite: bool, report: ReportArgs) -> CliResult {
-    let r =
-        montecarlo::merge(out, shards, &command_line(), overwrite).map_err(|e| e.to_string())?;
+    let r = montecarlo::merge(out, shards, &command_line(), overwrite)?;
     if report.json {
         return print_json(&r);
     }
@@ -171,7 +183,7 @@ pub fn compare(
     opts.progress = report.progress()?;
     opts.command_line = command_line();
     let modes: Vec<String> = modes.split(',').map(|m| m.trim().to_string()).collect();
-    let r = montecarlo::compare(&s, &modes, &opts).map_err(|e| e.to_string())?;
+    let r = montecarlo::compare(&s, &modes, &opts)?;
     if report.json {
         return print_json(&r);
     }

@@ -14,17 +14,15 @@ pub fn corridor(
     report: ReportArgs,
 ) -> CliResult {
     let s = load(sc)?;
-    let (speeds, fpas) = aerocap::campaign::grid_axes(speeds, fpas).map_err(|e| e.to_string())?;
-    aerocap::campaign::check_tolerance("--theoretical-tol-deg", tol_deg)
-        .map_err(|e| e.to_string())?;
+    let (speeds, fpas) = aerocap::campaign::grid_axes(speeds, fpas)?;
+    aerocap::campaign::check_tolerance("--theoretical-tol-deg", tol_deg)?;
     let progress = report.progress()?;
-    let run = run_corridor(&s, &speeds, &fpas, tol_deg, progress).map_err(|e| e.to_string())?;
+    let run = run_corridor(&s, &speeds, &fpas, tol_deg, progress)?;
     let title = format!(
         "L/D {}, beta {} kg/m^2, {}",
         s.vehicle.lift_to_drag, s.vehicle.ballistic_coefficient_kg_m2, s.guidance.mode
     );
-    write_corridor(out, &run, &s, &command_line(), &title, "corridor_map")
-        .map_err(|e| e.to_string())?;
+    write_corridor(out, &run, &s, &command_line(), &title, "corridor_map")?;
     let r = run.report(out);
     if report.json {
         print_json(&r)?;

@@ -4,6 +4,7 @@
 pub mod args;
 mod campaigns;
 mod corridor;
+mod error;
 mod single;
 mod study;
 mod tune;
@@ -12,10 +13,12 @@ use aerocap::engine::BatchStats;
 use aerocap::scenario::{self, Scenario};
 use args::{Cmd, ScenarioArgs};
 
-pub type CliResult = Result<(), String>;
+pub use error::CliError;
 
-pub fn load(sc: &ScenarioArgs) -> Result<Scenario, String> {
-    scenario::load(sc.scenario.as_deref(), &sc.sets).map_err(|e| e.to_string())
+pub type CliResult = Result<(), CliError>;
+
+pub fn load(sc: &ScenarioArgs) -> Result<Scenario, CliError> {
+    Ok(scenario::load(sc.scenario.as_deref(), &sc.sets)?)
 }
 
 pub fn command_line() -> String {
@@ -39,10 +42,7 @@ pub fn print_stats(label: &str, st: &BatchStats) {
 
 /// One JSON document on stdout.
 pub fn print_json(v: &impl serde::Serialize) -> CliResult {
-    println!(
-        "{}",
-        serde_json::to_string_pretty(v).map_err(|e| e.to_string())?
-    );
+    println!("{}", serde_json::to_string_pretty(v)?);
     Ok(())
 }
 

@@ -14,7 +14,7 @@ pub fn scenario(sc: &ScenarioArgs, raw: bool) -> CliResult {
     } else {
         let s = load(sc)?;
         print!("{}", s.to_toml());
-        if let Some(d) = aerocap::setup::derived_constants(&s).map_err(|e| e.to_string())? {
+        if let Some(d) = aerocap::setup::derived_constants(&s)? {
             print!("\n{}", d.to_toml_comment());
         }
     }
@@ -24,18 +24,14 @@ pub fn scenario(sc: &ScenarioArgs, raw: bool) -> CliResult {
 pub fn simulate(sc: &ScenarioArgs, out: Option<&Path>, json: bool) -> CliResult {
     let s = load(sc)?;
     let mut md = standard_metadata(&s.to_toml(), &command_line());
-    md.extend(aerocap::setup::derived_metadata(&s).map_err(|e| e.to_string())?);
+    md.extend(aerocap::setup::derived_metadata(&s)?);
     let path = out.map(|d| d.join("trajectory.parquet"));
-    let (o, st, rows) =
-        aerocap::simulate::simulate_to(&s, path.as_deref(), &md).map_err(|e| e.to_string())?;
+    let (o, st, rows) = aerocap::simulate::simulate_to(&s, path.as_deref(), &md)?;
     if let Some(p) = &path {
         eprintln!("wrote {} ({rows} rows)", p.display());
     }
     if json {
-        println!(
-            "{}",
-            serde_json::to_string(&o.summary).map_err(|e| e.to_string())?
-        );
+        println!("{}", serde_json::to_string(&o.summary)?);
     } else {
         print!("{}", render_summary(&o.summary));
     }
@@ -48,7 +44,7 @@ pub fn budget(sc: &ScenarioArgs, json: bool) -> CliResult {
     budget::check_planet(&s)?;
     let b = budget::budget(&s);
     if json {
-        println!("{}", serde_json::to_string(&b).map_err(|e| e.to_string())?);
+        println!("{}", serde_json::to_string(&b)?);
     } else {
         print!("{}", budget::render(&b));
     }
@@ -69,13 +65,13 @@ pub fn throughput(
         return Err(format!(
             "--cases = {cases}: allowed range 1 to {} (the batch is held in memory; use montecarlo for more)",
             aerocap::campaign::MAX_GRID_CASES
-        ));
+        )
+        .into());
     }
     let base = load(sc)?;
-    let cfg = aerocap::setup::run_config(&base).map_err(|e| e.to_string())?;
+    let cfg = aerocap::setup::run_config(&base)?;
     let specs =
-        aerocap::simulate::spread_cases(&base, &cfg, cases, fpa_spread_deg, speed_spread_km_s)
-            .map_err(|e| e.to_string())?;
+        aerocap::simulate::spread_cases(&base, &cfg, cases, fpa_spread_deg, speed_spread_km_s)?;
     let (outs, st) = run_batch_with_stats(&cfg, &specs);
     let mut counts = std::collections::BTreeMap::new();
     for o in &outs {

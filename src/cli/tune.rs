@@ -29,11 +29,10 @@ pub fn tune(
                 t.dv_p99_m_s.map_or("-".into(), |v| format!("{v:.1}"))
             );
         }
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     let mut md = aerocap::output::standard_metadata(&s.to_toml(), &command_line());
-    md.extend(aerocap::setup::derived_metadata(&s).map_err(|e| e.to_string())?);
-    aerocap::tune::output::write(out, &r, &md).map_err(|e| e.to_string())?;
+    md.extend(aerocap::setup::derived_metadata(&s)?);
+    aerocap::tune::output::write(out, &r, &md)?;
     if report.json {
         return print_json(&r);
     }

@@ -81,7 +81,7 @@ pub fn resolve(e: &mut Entry, p: &PlanetCfg) -> Result<(), ScenarioError> {
             Err(ScenarioError::Type {
                 field: key.to_string(),
                 message: format!(
-                    "= {given} beside entry.v_infinity_km_s = {v_inf}, which gives {speed} km/s at the interface: set one of them"
+                    "{given} beside entry.v_infinity_km_s = {v_inf}, which gives {speed} km/s at the interface: set one of them"
                 ),
             })
         }

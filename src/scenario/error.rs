@@ -100,10 +100,12 @@ impl ScenarioError {
             allowed: allowed.to_string(),
         }
     }
-    /// The offending value as written, where the error has one.
+    /// The offending value as written, where the error has one (a range error's, an
+    /// override's right-hand side).
     pub fn value(&self) -> Option<&str> {
         match self {
             ScenarioError::OutOfRange { value, .. } => Some(value),
+            ScenarioError::BadOverride { arg, .. } => arg.split_once('=').map(|(_, v)| v.trim()),
             _ => None,
         }
     }
@@ -113,7 +115,9 @@ impl ScenarioError {
             ScenarioError::UnknownKey { field, .. }
             | ScenarioError::Type { field, .. }
             | ScenarioError::OutOfRange { field, .. } => field,
-            ScenarioError::BadOverride { arg, .. } => arg,
+            ScenarioError::BadOverride { arg, .. } => {
+                arg.split_once('=').map_or(arg.as_str(), |(k, _)| k.trim())
+            }
             ScenarioError::Io { path, .. } => path,
             ScenarioError::Syntax { .. } => "",
         }

@@ -2,7 +2,7 @@
 //! embedded default or the planet file: a key that cannot take effect, or an implausible
 //! value, is an error when the user wrote it and nothing when a default did.
 
-use super::{EntryFrame, Scenario, ScenarioError};
+use super::{AtmosphereKind, EntryFrame, Scenario, ScenarioError};
 use std::collections::BTreeSet;
 
 /// The shallowest entry angle a user may write, deg: below 1 deg the vehicle grazes the
@@ -89,6 +89,24 @@ impl UserKeys {
                 ),
             ));
         }
+        let table = &s.atmosphere.table_file;
+        if self.has("atmosphere.table_file")
+            && !table.is_empty()
+            && s.atmosphere.model != AtmosphereKind::Table
+            && layer_str(layered, "atmosphere", "table_file") != Some(table.as_str())
+        {
+            return Err(ScenarioError::Type {
+                field: "atmosphere.table_file".into(),
+                message: format!(
+                    "\"{table}\" has no effect with atmosphere.model = \"cospar\"; set atmosphere.model = \"table\" to fly it"
+                ),
+            });
+        }
         Ok(())
     }
+}
+
+/// The text value of `section.name` in the default and planet layers.
+fn layer_str<'a>(layered: &'a toml::Table, section: &str, name: &str) -> Option<&'a str> {
+    layered.get(section)?.get(name)?.as_str()
 }

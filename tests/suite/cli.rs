@@ -182,3 +182,88 @@ fn invariance_compare_flies_the_same_draws_under_each_law() {
     assert!(both <= cap(0).min(cap(1)) && both + 24 >= cap(0) + cap(1));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn cli_json_errors_are_one_object_on_stdout() {
+    // Issue 24: with --json an error is one JSON object on stdout ({"error", "field",
+    // "value"}), with the same exit code as the text error (2); stderr stays empty of it.
+    for (args, field, value) in [
+        (
+            vec![
+                "simulate",
+                "--json",
+                "--set",
+                "entry.flight_path_angle_deg=5",
+            ],
+            Some("entry.flight_path_angle_deg"),
+            Some("5"),
+        ),
+        (
+            vec![
+                "montecarlo",
+                "--json",
+                "--cases",
+                "3",
+                "--out",
+                "/nonexistent/x",
+                "--set",
+                "vehicle.lift_to_drg=1",
+            ],
+            Some("vehicle.lift_to_drg"),
+            None,
+        ),
+        (vec!["simulate", "--json", "--bogus"], None, None),
+    ] {
+        let o = aerocap(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let stdout = String::from_utf8(o.stdout).unwrap();
+        assert_eq!(stdout.trim().lines().count(), 1, "{args:?}: {stdout}");
+        let v: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+        assert!(v["error"].as_str().is_some_and(|e| !e.is_empty()), "{v}");
+        assert_eq!(v["field"].as_str(), field, "{args:?}: {v}");
+        assert_eq!(v["value"].as_str(), value, "{args:?}: {v}");
+        // Without --json the same error is one line on stderr.
+        let plain: Vec<&str> = args.iter().copied().filter(|a| *a != "--json").collect();
+        let p = aerocap(&plain);
+        assert_eq!(p.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&p.stderr).starts_with("error: "));
+    }
+}
+
+#[test]
+fn cli_montecarlo_json_is_the_summary_layout() {
+    // Issue 24: montecarlo --json prints summary.json's keys at its top level (equal
+    // values), the run's facts under "run".
+    let dir = std::env::temp_dir().join(format!("aerocap-mcjson-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = aerocap(&[
+        "montecarlo",
+        "--json",
+        "--quiet",
+        "--cases",
+        "16",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for (k, want) in file.as_object().unwrap() {
+        assert_eq!(&v[k], want, "{k}");
+    }
+    assert_eq!(v["run"]["cases_run"], 16);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn cli_a_table_file_the_model_does_not_read_is_an_error() {
+    // Issue 24, no silent keys: atmosphere.table_file under the COSPAR model flew COSPAR.
+    let o = aerocap(&["simulate", "--set", "atmosphere.table_file=/x.csv"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("atmosphere.table_file") && e.contains("no effect"),
+        "{e}"
+    );
+}

@@ -1,0 +1,111 @@
+//! The command line's error: the domain error as it came (typed, with its source), so that
+//! `--json` can name its field and value; a usage error of the command line itself as text.
+
+use aerocap::montecarlo::CampaignError;
+use aerocap::scenario::ScenarioError;
+use aerocap::setup::SetupError;
+use aerocap::simulate::SimulateError;
+use aerocap::study::error::StudyError;
+use aerocap::tune::TuneError;
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum CliError {
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    #[error(transparent)]
+    Setup(#[from] SetupError),
+    #[error(transparent)]
+    Campaign(#[from] CampaignError),
+    #[error(transparent)]
+    Study(#[from] StudyError),
+    #[error(transparent)]
+    Tune(#[from] TuneError),
+    #[error(transparent)]
+    Simulate(#[from] aerocap::simulate::SimulateError),
+    #[error(transparent)]
+    Output(#[from] aerocap::output::OutputError),
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
+    /// A flag or argument of the command line (the message names it).
+    #[error("{0}")]
+    Usage(String),
+}
+
+impl From<String> for CliError {
+    fn from(m: String) -> Self {
+        CliError::Usage(m)
+    }
+}
+
+impl From<&str> for CliError {
+    fn from(m: &str) -> Self {
+        CliError::Usage(m.to_string())
+    }
+}
+
+impl CliError {
+    /// The setup error inside, when there is one.
+    fn setup(&self) -> Option<&SetupError> {
+        match self {
+            CliError::Setup(e) | CliError::Simulate(SimulateError::Config(e)) => Some(e),
+            _ => None,
+        }
+    }
+
+    /// The scenario error inside, when there is one.
+    fn scenario(&self) -> Option<&ScenarioError> {
+        if let Some(SetupError::Guidance(e)) = self.setup() {
+            return Some(e);
+        }
+        match self {
+            CliError::Scenario(e) => Some(e),
+            CliError::Campaign(CampaignError::Scenario(e)) => Some(e),
+            CliError::Tune(TuneError::Scenario(e)) => Some(e),
+            CliError::Tune(TuneError::Campaign(CampaignError::Scenario(e))) => Some(e),
+            CliError::Study(StudyError::Campaign(CampaignError::Scenario(e))) => Some(e),
+            _ => None,
+        }
+    }
+
+    /// The field (dotted scenario key or file) the error is about, when it names one.
+    pub fn field(&self) -> Option<String> {
+        if let Some(e) = self.scenario() {
+            return Some(e.field().to_string()).filter(|f| !f.is_empty());
+        }
+        match (self.setup(), self) {
+            (Some(SetupError::Table { .. }), _) => Some("atmosphere.table_file".into()),
+            (Some(SetupError::Wind { .. }), _) => Some("atmosphere.wind_table_file".into()),
+            (Some(SetupError::NoEnvelope { .. }), _) => {
+                Some("dispersions.density_profile_sigma".into())
+            }
+            (_, CliError::Campaign(CampaignError::Io { path, .. }))
+            | (_, CliError::Study(StudyError::Io { path, .. })) => Some(path.clone()),
+            _ => None,
+        }
+    }
+
+    /// The value the error is about, when it has one.
+    pub fn value(&self) -> Option<String> {
+        if let Some(e) = self.scenario() {
+            return e.value().map(str::to_string);
+        }
+        match self.setup() {
+            Some(SetupError::Table { path, .. } | SetupError::Wind { path, .. }) => {
+                Some(path.clone())
+            }
+            Some(SetupError::NoEnvelope { sigma }) => Some(sigma.to_string()),
+            _ => None,
+        }
+    }
+
+    /// `{"error": message, "field": ..., "value": ...}` (absent keys are null).
+    pub fn to_json(&self) -> String {
+        serde_json::json!({
+            "error": self.to_string().replace('\n', " "),
+            "field": self.field(),
+            "value": self.value(),
+        })
+        .to_string()
+    }
+}
