@@ -13,6 +13,8 @@ mod cli_edges;
 mod common;
 #[path = "suite/end_states.rs"]
 mod end_states;
+#[path = "suite/feasibility.rs"]
+mod feasibility;
 #[path = "suite/fnpag_modes.rs"]
 mod fnpag_modes;
 #[path = "suite/inputs.rs"]

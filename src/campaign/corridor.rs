@@ -115,6 +115,64 @@ fn signed(c: Criterion, s: &Summary, cfg: &RunConfig) -> f64 {
     }
 }
 
+/// One vehicle at one entry speed whose theoretical corridor is sought.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CorridorPoint {
+    /// Entry speed in the scenario's entry frame, km/s.
+    pub speed_km_s: f64,
+    pub lift_to_drag: f64,
+    pub ballistic_coefficient_kg_m2: f64,
+}
+
+/// One bracket per (point, bank, criterion): the bank (deg) and what it bisects.
+const JOBS: [(f64, Criterion); 5] = [
+    (0.0, Criterion::Apoapsis),
+    (180.0, Criterion::Apoapsis),
+    (0.0, Criterion::GLoad),
+    (0.0, Criterion::HeatFlux),
+    (0.0, Criterion::HeatLoad),
+];
+
+/// The open-loop scenario and run settings every corridor flight shares.
+pub(crate) struct OpenLoop {
+    base: Scenario,
+    cfg: RunConfig,
+}
+
+impl OpenLoop {
+    pub(crate) fn new(s: &Scenario) -> Result<OpenLoop, ScenarioError> {
+        let mut base = s.clone();
+        base.guidance.mode = MODE_CONSTANT_BANK.to_string();
+        let cfg = crate::setup::run_config(&base)
+            .map_err(|e| ScenarioError::range("atmosphere", e.to_string(), "a loadable model"))?;
+        Ok(OpenLoop { base, cfg })
+    }
+
+    /// Fly each (point, entry angle deg, bank deg) in one batch.
+    pub(crate) fn fly(
+        &self,
+        flights: &[(CorridorPoint, f64, f64)],
+    ) -> Result<Vec<Summary>, ScenarioError> {
+        let cases = flights
+            .iter()
+            .map(|&(p, fpa, bank)| {
+                let mut c = self.base.clone();
+                c.entry.set_speed_km_s(p.speed_km_s);
+                c.vehicle.lift_to_drag = p.lift_to_drag;
+                c.vehicle.ballistic_coefficient_kg_m2 = p.ballistic_coefficient_kg_m2;
+                c.entry.flight_path_angle_deg = fpa;
+                c.guidance.constant_bank_deg = bank;
+                crate::scenario::validate(&c)?;
+                Ok(case_from_scenario(&c, &self.cfg, false))
+            })
+            .collect::<Result<Vec<_>, ScenarioError>>()?;
+        Ok(run_batch(&self.cfg, &cases)
+            .into_iter()
+            .map(|o| o.summary)
+            .collect())
+    }
+}
+
 /// Batched bisection over all speeds, both bank limits and the load limits at once, in
 /// [fpa_lo, fpa_hi]. A load limit that holds over the whole bracket binds nowhere.
 pub fn theoretical(
@@ -124,40 +182,44 @@ pub fn theoretical(
     fpa_hi: f64,
     tol_deg: f64,
 ) -> Result<Vec<TheoreticalCorridor>, ScenarioError> {
-    let mut base = s.clone();
-    base.guidance.mode = MODE_CONSTANT_BANK.to_string();
-    let cfg = crate::setup::run_config(&base)
-        .map_err(|e| ScenarioError::range("atmosphere", e.to_string(), "a loadable model"))?;
-    // One bracket per (speed, bank, criterion): lo is steep (negative expected), hi shallow.
-    const JOBS: [(f64, Criterion); 5] = [
-        (0.0, Criterion::Apoapsis),
-        (180.0, Criterion::Apoapsis),
-        (0.0, Criterion::GLoad),
-        (0.0, Criterion::HeatFlux),
-        (0.0, Criterion::HeatLoad),
-    ];
-    let jobs: Vec<(f64, f64, Criterion)> = speeds
+    let points: Vec<CorridorPoint> = speeds
         .iter()
-        .flat_map(|&v| JOBS.iter().map(move |&(b, c)| (v, b, c)))
+        .map(|&v| CorridorPoint {
+            speed_km_s: v,
+            lift_to_drag: s.vehicle.lift_to_drag,
+            ballistic_coefficient_kg_m2: s.vehicle.ballistic_coefficient_kg_m2,
+        })
         .collect();
-    let build = |fpas: &[f64]| -> Result<Vec<crate::engine::CaseSpec>, ScenarioError> {
-        jobs.iter()
-            .zip(fpas)
-            .map(|(&(v, b, _), &g)| {
-                let mut c = base.clone();
-                c.entry.set_speed_km_s(v);
-                c.entry.flight_path_angle_deg = g;
-                c.guidance.constant_bank_deg = b;
-                crate::scenario::validate(&c)?;
-                Ok(case_from_scenario(&c, &cfg, false))
-            })
-            .collect()
-    };
+    theoretical_at(&OpenLoop::new(s)?, &points, (fpa_lo, fpa_hi), tol_deg)
+}
+
+/// The brackets after bisection: (lo, hi) per job, whether its ends straddled the root,
+/// and the shallow end's value (a limit broken over the whole bracket).
+struct Brackets {
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    valid: Vec<bool>,
+    f_hi: Vec<f64>,
+}
+
+/// Every (point, job) bracket of `points` bisected together, one batch per step.
+fn bisect(
+    ol: &OpenLoop,
+    points: &[CorridorPoint],
+    (fpa_lo, fpa_hi): (f64, f64),
+    tol_deg: f64,
+) -> Result<Brackets, ScenarioError> {
+    let jobs: Vec<(CorridorPoint, f64, Criterion)> = points
+        .iter()
+        .flat_map(|&p| JOBS.iter().map(move |&(b, c)| (p, b, c)))
+        .collect();
     let eval = |fpas: &[f64]| -> Result<Vec<f64>, ScenarioError> {
-        Ok(run_batch(&cfg, &build(fpas)?)
+        let flights: Vec<_> = jobs.iter().zip(fpas).map(|(j, &g)| (j.0, g, j.1)).collect();
+        Ok(ol
+            .fly(&flights)?
             .iter()
             .zip(&jobs)
-            .map(|(o, j)| signed(j.2, &o.summary, &cfg))
+            .map(|(sum, j)| signed(j.2, sum, &ol.cfg))
             .collect())
     };
     let tol_deg = tol_deg.max(super::grid::MIN_TOLERANCE_DEG);
@@ -183,31 +245,42 @@ pub fn theoretical(
             }
         }
     }
+    Ok(Brackets {
+        lo,
+        hi,
+        valid,
+        f_hi,
+    })
+}
+
+/// The theoretical corridor of each point, every bisection of every point in lockstep.
+pub(crate) fn theoretical_at(
+    ol: &OpenLoop,
+    points: &[CorridorPoint],
+    bracket: (f64, f64),
+    tol_deg: f64,
+) -> Result<Vec<TheoreticalCorridor>, ScenarioError> {
+    let b = bisect(ol, points, bracket, tol_deg)?;
     let n = JOBS.len();
-    Ok(speeds
+    Ok(points
         .iter()
         .enumerate()
-        .map(|(k, &v)| {
-            let root = |i: usize| valid[k * n + i].then(|| 0.5 * (lo[k * n + i] + hi[k * n + i]));
+        .map(|(k, p)| {
+            let root = |i: usize| {
+                let j = k * n + i;
+                b.valid[j].then(|| 0.5 * (b.lo[j] + b.hi[j]))
+            };
             let (up, down) = (root(0), root(1));
             // A limit broken over the whole bracket leaves no legal entry: its boundary is
             // the shallow end.
-            let limit = |i: usize| {
-                if valid[k * n + i] {
-                    Some(0.5 * (lo[k * n + i] + hi[k * n + i]))
-                } else if f_hi[k * n + i] < 0.0 {
-                    Some(fpa_hi)
-                } else {
-                    None
-                }
-            };
+            let limit = |i: usize| root(i).or((b.f_hi[k * n + i] < 0.0).then_some(bracket.1));
             let load = [limit(2), limit(3), limit(4)]
                 .into_iter()
                 .flatten()
                 .reduce(f64::max);
             let steep = up.map(|u| load.map_or(u, |l| u.max(l)));
             TheoreticalCorridor {
-                speed_km_s: v,
+                speed_km_s: p.speed_km_s,
                 fpa_undershoot_deg: up,
                 fpa_overshoot_deg: down,
                 width_deg: up.zip(down).map(|(u, d)| d - u),

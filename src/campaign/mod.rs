@@ -3,6 +3,7 @@
 
 pub mod corridor;
 pub mod dataset;
+pub mod feasibility;
 pub mod grid;
 pub mod jobs;
 

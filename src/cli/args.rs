@@ -119,6 +119,33 @@ pub enum Cmd {
         report: ReportArgs,
     },
     /// Whole studies: `study thesis --out DIR` runs the thesis's chapter 4 and writes DIR/report.md.
+    /// Feasibility chart: the theoretical corridor width over speed x L/D (x ballistic
+    /// coefficient), with the limiting trajectories' loads -> DIR/feasibility.parquet, charts.
+    Feasibility {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// Arrival speeds, start:stop:step, km/s (vis-viva at the interface).
+        #[arg(long, conflicts_with = "speeds")]
+        v_infinity: Option<String>,
+        /// Interface speeds in the scenario's entry frame, start:stop:step, km/s.
+        #[arg(long)]
+        speeds: Option<String>,
+        /// L/D values, start:stop:step.
+        #[arg(long)]
+        lift_to_drag: String,
+        /// Ballistic coefficients, start:stop:step, kg/m^2 [default: the scenario's].
+        #[arg(long)]
+        ballistic_coefficients: Option<String>,
+        /// The entry-angle bracket the bisections search, lo:hi, deg.
+        #[arg(long, default_value = "-89:-0.5", allow_hyphen_values = true)]
+        fpa_bracket: String,
+        #[arg(long)]
+        out: PathBuf,
+        #[arg(long, default_value_t = 0.001)]
+        theoretical_tol_deg: f64,
+        #[command(flatten)]
+        report: ReportArgs,
+    },
     Study {
         /// Which study (only `thesis` for now).
         name: String,

@@ -34,3 +34,85 @@ pub fn corridor(
     }
     Ok(())
 }
+
+/// `aerocap feasibility`'s axes and bisection, as given.
+pub struct FeasibilityArgs<'a> {
+    pub v_infinity: Option<&'a str>,
+    pub speeds: Option<&'a str>,
+    pub lift_to_drag: &'a str,
+    pub ballistic_coefficients: Option<&'a str>,
+    pub fpa_bracket: &'a str,
+    pub tol_deg: f64,
+}
+
+/// The bracket `lo:hi` (deg) of the bisections.
+fn bracket(text: &str) -> Result<(f64, f64), String> {
+    let bad = || format!("--fpa-bracket = {text}: expected lo:hi deg with -90 < lo < hi < 0");
+    let (a, b) = text.split_once(':').ok_or_else(bad)?;
+    let (lo, hi) = (
+        a.trim().parse::<f64>().map_err(|_| bad())?,
+        b.trim().parse::<f64>().map_err(|_| bad())?,
+    );
+    if !(lo > -90.0 && lo < hi && hi < 0.0) {
+        return Err(bad());
+    }
+    Ok((lo, hi))
+}
+
+pub fn feasibility(
+    sc: &ScenarioArgs,
+    a: FeasibilityArgs,
+    out: &Path,
+    report: ReportArgs,
+) -> CliResult {
+    use aerocap::campaign::feasibility::{self as f, FeasibilityAxes, Speeds};
+    use aerocap::campaign::parse_range;
+    let s = load(sc)?;
+    let speeds = match (a.v_infinity, a.speeds) {
+        (Some(v), _) => Speeds::VInfinity(parse_range("--v-infinity", v)?.values()),
+        (None, Some(v)) => Speeds::Interface(parse_range("--speeds", v)?.values()),
+        (None, None) => {
+            return Err("give the speed axis: --v-infinity A:B:S or --speeds A:B:S".into())
+        }
+    };
+    let ld = parse_range("--lift-to-drag", a.lift_to_drag)?.values();
+    let betas = match a.ballistic_coefficients {
+        Some(b) => parse_range("--ballistic-coefficients", b)?.values(),
+        None => vec![s.vehicle.ballistic_coefficient_kg_m2],
+    };
+    aerocap::campaign::check_tolerance("--theoretical-tol-deg", a.tol_deg)?;
+    let axes = FeasibilityAxes::new(&s, speeds, ld, betas);
+    if axes.points() > f::MAX_FEASIBILITY_POINTS {
+        return Err(format!(
+            "{} points: at most {} in one chart",
+            axes.points(),
+            f::MAX_FEASIBILITY_POINTS
+        )
+        .into());
+    }
+    let t0 = std::time::Instant::now();
+    let pts = f::feasibility(&s, &axes, bracket(a.fpa_bracket)?, a.tol_deg)?;
+    let wall_s = t0.elapsed().as_secs_f64();
+    let charts = f::write_feasibility(out, &s, &axes, &pts, &command_line())?;
+    let with = pts
+        .iter()
+        .filter(|p| p.corridor.width_deg.is_some())
+        .count();
+    if report.json {
+        return print_json(&serde_json::json!({
+            "dir": out,
+            "points": pts.len(),
+            "points_with_corridor": with,
+            "wall_s": wall_s,
+            "charts": charts,
+        }));
+    }
+    println!(
+        "{} points ({} with a corridor) in {wall_s:.2} s; wrote {}/feasibility.parquet and {} charts",
+        pts.len(),
+        with,
+        out.display(),
+        charts.len()
+    );
+    Ok(())
+}

@@ -1,9 +1,11 @@
 //! Figures as SVG and PNG (plotters). PNG text uses the embedded DejaVu Sans
 //! (data/fonts, free license), so no system fonts are needed.
 
+mod contour;
 mod corridor_map;
 mod lines;
 
+pub use contour::{contour_chart, levels, segments, ChartText, Grid};
 pub use corridor_map::corridor_map;
 pub use lines::{line_plot, scatter_plot, Series};
 // PlotError and PlotResult are defined below.

@@ -35,15 +35,20 @@ pub fn tmpdir(name: &str) -> PathBuf {
     d
 }
 
-/// Every row of cases.parquet as (case_id, debug text of the row): Debug of f64 round-trips,
-/// so equal text = equal bits.
-pub fn rows(path: &Path) -> Vec<(u64, String)> {
+/// Every record batch of a Parquet file.
+pub fn read_batches(path: &Path) -> Vec<RecordBatch> {
     let f = std::fs::File::open(path).unwrap();
     let r = ParquetRecordBatchReaderBuilder::try_new(f)
         .unwrap()
         .build()
         .unwrap();
-    let batches: Vec<RecordBatch> = r.map(|b| b.unwrap()).collect();
+    r.map(|b| b.unwrap()).collect()
+}
+
+/// Every row of cases.parquet as (case_id, debug text of the row): Debug of f64 round-trips,
+/// so equal text = equal bits.
+pub fn rows(path: &Path) -> Vec<(u64, String)> {
+    let batches = read_batches(path);
     let mut out = vec![];
     for b in &batches {
         let ids = b

@@ -1,0 +1,306 @@
+//! Feasibility charts (AMAT's headline product): the theoretical corridor width over a grid
+//! of arrival speeds, L/D and ballistic coefficients, with the peak g-load, heat flux and
+//! heat load along each limiting trajectory (full lift up at the undershoot angle, full lift
+//! down at the overshoot angle). Every point's bisections advance together as one lockstep
+//! batch ([`super::corridor::theoretical_at`]); the limiting trajectories fly as one more.
+
+use super::corridor::{theoretical_at, CorridorPoint, OpenLoop, TheoreticalCorridor};
+use crate::engine::Summary;
+use crate::scenario::{arrival, Scenario, ScenarioError};
+
+/// The grid's axes: each value of each axis against every value of the others.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeasibilityAxes {
+    /// Arrival speeds, km/s (None: `speeds_km_s` are interface speeds).
+    pub v_infinity_km_s: Option<Vec<f64>>,
+    /// Interface speeds in the scenario's entry frame (from `v_infinity_km_s` when given).
+    pub speeds_km_s: Vec<f64>,
+    pub lift_to_drag: Vec<f64>,
+    pub ballistic_coefficient_kg_m2: Vec<f64>,
+}
+
+impl FeasibilityAxes {
+    /// Axes over interface speeds, or over arrival speeds (vis-viva at the interface of `s`).
+    pub fn new(
+        s: &Scenario,
+        speeds: Speeds,
+        lift_to_drag: Vec<f64>,
+        ballistic_coefficient_kg_m2: Vec<f64>,
+    ) -> FeasibilityAxes {
+        let (v_inf, speeds_km_s) = match speeds {
+            Speeds::Interface(v) => (None, v),
+            Speeds::VInfinity(v) => {
+                let at = |x: f64| arrival::interface_speed_km_s(&s.entry, &s.planet, x);
+                (Some(v.clone()), v.iter().map(|&x| at(x)).collect())
+            }
+        };
+        FeasibilityAxes {
+            v_infinity_km_s: v_inf,
+            speeds_km_s,
+            lift_to_drag,
+            ballistic_coefficient_kg_m2,
+        }
+    }
+
+    pub fn points(&self) -> usize {
+        self.speeds_km_s.len() * self.lift_to_drag.len() * self.ballistic_coefficient_kg_m2.len()
+    }
+}
+
+/// How the speed axis is given.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Speeds {
+    Interface(Vec<f64>),
+    VInfinity(Vec<f64>),
+}
+
+/// The loads along one limiting trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Loads {
+    pub peak_g_load: Option<f64>,
+    pub peak_heat_flux_w_cm2: Option<f64>,
+    pub heat_load_kj_cm2: Option<f64>,
+}
+
+impl Loads {
+    fn of(s: &Summary) -> Loads {
+        Loads {
+            peak_g_load: Some(s.peak_g_load),
+            peak_heat_flux_w_cm2: Some(s.peak_heat_flux_w_cm2),
+            heat_load_kj_cm2: Some(s.heat_load_kj_cm2),
+        }
+    }
+}
+
+/// One point of the chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeasibilityPoint {
+    pub v_infinity_km_s: Option<f64>,
+    pub point: CorridorPoint,
+    pub corridor: TheoreticalCorridor,
+    /// Full lift up at the undershoot angle (None without one).
+    pub undershoot: Loads,
+    /// Full lift down at the overshoot angle.
+    pub overshoot: Loads,
+}
+
+/// Most points of one chart (each point flies five bisections of about 17 halvings).
+pub const MAX_FEASIBILITY_POINTS: usize = 100_000;
+
+/// The chart over `axes` (speed-major, then L/D, then ballistic coefficient), bisected in
+/// `bracket` (deg) to `tol_deg`.
+pub fn feasibility(
+    s: &Scenario,
+    axes: &FeasibilityAxes,
+    bracket: (f64, f64),
+    tol_deg: f64,
+) -> Result<Vec<FeasibilityPoint>, ScenarioError> {
+    let ol = OpenLoop::new(s)?;
+    let mut grid = vec![];
+    for (i, &v) in axes.speeds_km_s.iter().enumerate() {
+        for &ld in &axes.lift_to_drag {
+            for &beta in &axes.ballistic_coefficient_kg_m2 {
+                let v_inf = axes.v_infinity_km_s.as_ref().map(|a| a[i]);
+                grid.push((
+                    v_inf,
+                    CorridorPoint {
+                        speed_km_s: v,
+                        lift_to_drag: ld,
+                        ballistic_coefficient_kg_m2: beta,
+                    },
+                ));
+            }
+        }
+    }
+    let points: Vec<CorridorPoint> = grid.iter().map(|g| g.1).collect();
+    let corridors = theoretical_at(&ol, &points, bracket, tol_deg)?;
+    // The limiting trajectories: lift up at each undershoot root, lift down at each
+    // overshoot root (where there is one).
+    let mut flights = vec![];
+    for (p, c) in points.iter().zip(&corridors) {
+        if let Some(u) = c.fpa_undershoot_deg {
+            flights.push((*p, u, 0.0));
+        }
+        if let Some(d) = c.fpa_overshoot_deg {
+            flights.push((*p, d, 180.0));
+        }
+    }
+    let mut flown = ol.fly(&flights)?.into_iter();
+    Ok(grid
+        .into_iter()
+        .zip(corridors)
+        .map(|((v_inf, point), corridor)| {
+            let mut next = |root: Option<f64>| {
+                root.and_then(|_| flown.next())
+                    .map_or(Loads::default(), |s| Loads::of(&s))
+            };
+            let undershoot = next(corridor.fpa_undershoot_deg);
+            let overshoot = next(corridor.fpa_overshoot_deg);
+            FeasibilityPoint {
+                v_infinity_km_s: v_inf,
+                point,
+                corridor,
+                undershoot,
+                overshoot,
+            }
+        })
+        .collect())
+}
+
+/// Charts drawn per ballistic coefficient (the first ones of the axis).
+pub const MAX_CHARTED_BALLISTIC_COEFFICIENTS: usize = 4;
+
+/// `feasibility.parquet` (one row per point) and, for each of the first
+/// [`MAX_CHARTED_BALLISTIC_COEFFICIENTS`] ballistic coefficients, the width charts with the
+/// g-load, heat-flux and heat-load contours of the limiting trajectories.
+pub fn write_feasibility(
+    dir: &std::path::Path,
+    s: &Scenario,
+    axes: &FeasibilityAxes,
+    pts: &[FeasibilityPoint],
+    command_line: &str,
+) -> Result<Vec<String>, crate::montecarlo::CampaignError> {
+    use crate::output::{write_parquet_atomic, Column};
+    std::fs::create_dir_all(dir).map_err(|e| crate::montecarlo::CampaignError::io(dir, e))?;
+    let f = |g: &dyn Fn(&FeasibilityPoint) -> Option<f64>| pts.iter().map(g).collect::<Vec<_>>();
+    let mut cols = vec![];
+    if axes.v_infinity_km_s.is_some() {
+        cols.push(Column::F64("v_infinity_km_s", f(&|p| p.v_infinity_km_s)));
+    }
+    cols.extend([
+        Column::F64("entry_speed_km_s", f(&|p| Some(p.point.speed_km_s))),
+        Column::F64("lift_to_drag", f(&|p| Some(p.point.lift_to_drag))),
+        Column::F64(
+            "ballistic_coefficient_kg_m2",
+            f(&|p| Some(p.point.ballistic_coefficient_kg_m2)),
+        ),
+        Column::F64(
+            "theoretical_fpa_undershoot_deg",
+            f(&|p| p.corridor.fpa_undershoot_deg),
+        ),
+        Column::F64(
+            "theoretical_fpa_overshoot_deg",
+            f(&|p| p.corridor.fpa_overshoot_deg),
+        ),
+        Column::F64("theoretical_width_deg", f(&|p| p.corridor.width_deg)),
+        Column::F64(
+            "constrained_fpa_steep_deg",
+            f(&|p| p.corridor.fpa_constrained_steep_deg),
+        ),
+        Column::F64(
+            "constrained_width_deg",
+            f(&|p| p.corridor.constrained_width_deg),
+        ),
+        Column::F64("peak_g_load_undershoot", f(&|p| p.undershoot.peak_g_load)),
+        Column::F64(
+            "peak_heat_flux_w_cm2_undershoot",
+            f(&|p| p.undershoot.peak_heat_flux_w_cm2),
+        ),
+        Column::F64(
+            "heat_load_kj_cm2_undershoot",
+            f(&|p| p.undershoot.heat_load_kj_cm2),
+        ),
+        Column::F64("peak_g_load_overshoot", f(&|p| p.overshoot.peak_g_load)),
+        Column::F64(
+            "peak_heat_flux_w_cm2_overshoot",
+            f(&|p| p.overshoot.peak_heat_flux_w_cm2),
+        ),
+        Column::F64(
+            "heat_load_kj_cm2_overshoot",
+            f(&|p| p.overshoot.heat_load_kj_cm2),
+        ),
+    ]);
+    let mut md = crate::output::standard_metadata(&s.to_toml(), command_line);
+    md.push((
+        "aerocap:entry_frame".into(),
+        format!("{:?}", s.entry.frame).to_lowercase(),
+    ));
+    write_parquet_atomic(&dir.join("feasibility.parquet"), cols, &md)?;
+    charts(dir, s, axes, pts)
+}
+
+/// The width charts of each charted ballistic coefficient; their file stems.
+fn charts(
+    dir: &std::path::Path,
+    s: &Scenario,
+    axes: &FeasibilityAxes,
+    pts: &[FeasibilityPoint],
+) -> Result<Vec<String>, crate::montecarlo::CampaignError> {
+    use crate::plots::{contour_chart, ChartText, Grid};
+    let (nl, nb) = (
+        axes.lift_to_drag.len(),
+        axes.ballistic_coefficient_kg_m2.len(),
+    );
+    let xs = axes
+        .v_infinity_km_s
+        .clone()
+        .unwrap_or_else(|| axes.speeds_km_s.clone());
+    let frame = format!("{:?}", s.entry.frame).to_lowercase();
+    let x_desc = match axes.v_infinity_km_s {
+        Some(_) => "arrival v-infinity [km/s]".to_string(),
+        None => format!("entry speed ({frame} frame) [km/s]"),
+    };
+    let mut stems = vec![];
+    if xs.len() < 2 || nl < 2 {
+        return Ok(stems);
+    }
+    for (k, beta) in axes
+        .ballistic_coefficient_kg_m2
+        .iter()
+        .enumerate()
+        .take(MAX_CHARTED_BALLISTIC_COEFFICIENTS)
+    {
+        // The points of this coefficient, speed-major then L/D: x-major as Grid wants.
+        let of = |g: &dyn Fn(&FeasibilityPoint) -> Option<f64>| -> Vec<Option<f64>> {
+            pts.iter()
+                .enumerate()
+                .filter(|(i, _)| i % nb == k)
+                .map(|(_, p)| g(p))
+                .collect()
+        };
+        let width = of(&|p| p.corridor.width_deg);
+        let fill = Grid {
+            xs: &xs,
+            ys: &axes.lift_to_drag,
+            z: &width,
+        };
+        for (name, desc, values) in [
+            (
+                "g_load",
+                "peak g-load, full lift up at the undershoot [g]",
+                of(&|p| p.undershoot.peak_g_load),
+            ),
+            (
+                "heat_flux",
+                "peak heat flux, full lift up at the undershoot [W/cm^2]",
+                of(&|p| p.undershoot.peak_heat_flux_w_cm2),
+            ),
+            (
+                "heat_load",
+                "heat load, full lift down at the overshoot [kJ/cm^2]",
+                of(&|p| p.overshoot.heat_load_kj_cm2),
+            ),
+        ] {
+            let stem = format!("feasibility_beta{beta}_{name}");
+            let title = format!(
+                "Theoretical corridor width, {} (beta {beta} kg/m^2, target {} x {} km)",
+                s.planet.name, s.target.apoapsis_altitude_km, s.target.periapsis_altitude_km
+            );
+            let text = ChartText {
+                title: &title,
+                x_desc: &x_desc,
+                y_desc: "lift-to-drag ratio L/D [-]",
+                fill_desc: "width [deg]",
+                lines_desc: desc,
+            };
+            let lines = Grid {
+                xs: &xs,
+                ys: &axes.lift_to_drag,
+                z: &values,
+            };
+            contour_chart(&dir.join(&stem), &text, &fill, &lines)?;
+            stems.push(stem);
+        }
+    }
+    Ok(stems)
+}
