@@ -6,6 +6,7 @@
 //! default, from `aerocap-kernels`, rayon over groups) -> [`engine::Summary`] per case (+ optional
 //! trajectory) -> JSON / Parquet ([`output`]). See ARCHITECTURE.md.
 
+pub mod aim;
 pub mod budget;
 pub mod campaign;
 pub mod engine;

@@ -1,6 +1,8 @@
 //! The one integration-test binary (one link step for the whole suite).
 //! `validation_*`: against a published or independent reference; `regression_*`: pinned.
 
+#[path = "suite/aim.rs"]
+mod aim;
 #[path = "suite/campaign_integrity.rs"]
 mod campaign_integrity;
 #[path = "suite/campaigns.rs"]

@@ -146,6 +146,27 @@ pub enum Cmd {
         #[command(flatten)]
         report: ReportArgs,
     },
+    /// Where to aim: the guided corridor and the entry angle that maximises the Monte Carlo
+    /// target match -> DIR/aim.json, DIR/aim_success plot.
+    Aim {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        /// Monte Carlo cases per candidate aim.
+        #[arg(long, default_value_t = 1000)]
+        cases: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Candidate aims spread evenly over the guided corridor.
+        #[arg(long, default_value_t = 9)]
+        candidates: usize,
+        /// Bisection tolerance of the guided corridor's edges, deg.
+        #[arg(long, default_value_t = 0.01)]
+        tol_deg: f64,
+        #[arg(long)]
+        out: PathBuf,
+        #[command(flatten)]
+        report: ReportArgs,
+    },
     Study {
         /// Which study (only `thesis` for now).
         name: String,

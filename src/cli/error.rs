@@ -26,6 +26,8 @@ pub enum CliError {
     #[error(transparent)]
     Output(#[from] aerocap::output::OutputError),
     #[error(transparent)]
+    Aim(#[from] aerocap::aim::AimError),
+    #[error(transparent)]
     Json(#[from] serde_json::Error),
     /// A flag or argument of the command line (the message names it).
     #[error("{0}")]
@@ -64,6 +66,7 @@ impl CliError {
             CliError::Tune(TuneError::Scenario(e)) => Some(e),
             CliError::Tune(TuneError::Campaign(CampaignError::Scenario(e))) => Some(e),
             CliError::Study(StudyError::Campaign(CampaignError::Scenario(e))) => Some(e),
+            CliError::Aim(aerocap::aim::AimError::Scenario(e)) => Some(e),
             _ => None,
         }
     }

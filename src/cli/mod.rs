@@ -1,6 +1,7 @@
 //! The aerocap command line: argument definitions and one handler per command. Every error
 //! reaches `main` as one line (the domain error's message) and exits with 2.
 
+mod aim;
 pub mod args;
 mod campaigns;
 mod corridor;
@@ -71,6 +72,25 @@ pub fn dispatch(cmd: Cmd) -> CliResult {
             report,
         } => corridor::corridor(&sc, &speeds, &fpas, &out, theoretical_tol_deg, report),
         Cmd::Study { name, sc, out } => study::study(&name, &sc, &out),
+        Cmd::Aim {
+            sc,
+            cases,
+            seed,
+            candidates,
+            tol_deg,
+            out,
+            report,
+        } => aim::aim(
+            &sc,
+            aerocap::aim::AimOptions {
+                cases,
+                seed,
+                candidates,
+                tol_deg,
+            },
+            &out,
+            report,
+        ),
         Cmd::Feasibility {
             sc,
             v_infinity,
