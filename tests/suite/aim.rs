@@ -73,6 +73,28 @@ fn validation_aim_finds_the_guided_corridor_and_the_best_aim() {
         mc.finish().unwrap().1.target_match_rate,
         r.recommended.target_match_rate
     );
+    // The aim's rate is at least that 0.3 deg either side of it, on the same draws.
+    for d in [-0.3, 0.3] {
+        let mut c = s.clone();
+        c.entry.flight_path_angle_deg = r.recommended_fpa_deg + d;
+        let mut mc = aerocap::montecarlo::MemoryCampaign::montecarlo(
+            &c,
+            100,
+            3,
+            aerocap::montecarlo::Shard::WHOLE,
+            4096,
+            "t",
+        )
+        .unwrap();
+        while mc.step().unwrap() {}
+        let rate = mc.finish().unwrap().1.target_match_rate;
+        assert!(
+            r.recommended.target_match_rate >= rate,
+            "aim {} {}: {rate}",
+            r.recommended_fpa_deg,
+            d
+        );
+    }
     let dir = tmpdir("aim");
     output::write(&dir, &s, &r, "predguid").unwrap();
     let v: serde_json::Value =

@@ -120,3 +120,25 @@ fn cli_feasibility_writes_its_table_and_charts() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn validation_feasibility_rows_are_the_corridor_and_widen_with_lift() {
+    // Each row equals `corridor`'s theoretical corridor of the same point at the same
+    // tolerance (bit for bit: the bisections of different points do not interact), and at a
+    // fixed speed and target the width grows with L/D (more lift up widens the undershoot
+    // side, more lift down the overshoot side).
+    let s = scenario(&[]);
+    let lds = vec![0.2, 0.4, 0.6, 0.9, 1.2];
+    let axes = FeasibilityAxes::new(&s, Speeds::Interface(vec![6.0]), lds.clone(), vec![1025.0]);
+    let pts = feasibility(&s, &axes, (-40.0, -5.0), 1e-3).unwrap();
+    for (p, &ld) in pts.iter().zip(&lds) {
+        let one = scenario(&[&format!("vehicle.lift_to_drag={ld}")]);
+        let c = aerocap::campaign::corridor::theoretical(&one, &[6.0], -40.0, -5.0, 1e-3)
+            .unwrap()
+            .remove(0);
+        assert_eq!(p.corridor, c, "L/D {ld}");
+    }
+    for w in pts.windows(2) {
+        assert!(w[1].corridor.width_deg.unwrap() > w[0].corridor.width_deg.unwrap());
+    }
+}
