@@ -20,6 +20,7 @@ pub mod plots;
 pub mod rng;
 pub mod scenario;
 pub mod schema;
+pub mod sensitivity;
 pub mod setup;
 pub mod simulate;
 pub mod store;

@@ -1,4 +1,4 @@
-//! `aerocap aim`.
+//! `aerocap aim` and `aerocap sensitivity` (mission design on a Monte Carlo).
 
 use super::args::{ReportArgs, ScenarioArgs};
 use super::{load, print_json, CliResult};
@@ -32,5 +32,52 @@ pub fn aim(
         r.margin_to_shallow_deg,
         out.display()
     );
+    Ok(())
+}
+
+/// `aerocap sensitivity`.
+pub fn sensitivity(
+    sc: &ScenarioArgs,
+    cases: u64,
+    seed: u64,
+    out: &std::path::Path,
+    report: ReportArgs,
+) -> CliResult {
+    let s = load(sc)?;
+    let r = aerocap::sensitivity::sensitivity(&s, cases, seed)?;
+    aerocap::sensitivity::output::write(out, &s, &r)?;
+    if report.json {
+        return print_json(&r);
+    }
+    println!(
+        "{} cases, seed {}: target match {}",
+        r.cases,
+        r.seed,
+        r.all.target_match_text()
+    );
+    println!("| input | rho(delta-V) | rho(apoapsis error) | rho(peak g) | rho(heat load) |\n|---|---|---|---|---|");
+    let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:+.3}"));
+    for i in &r.inputs {
+        println!(
+            "| {} | {} | {} | {} | {} |",
+            i.input,
+            f(i.spearman_dv_total_m_s),
+            f(i.spearman_apoapsis_error_km),
+            f(i.spearman_peak_g_load),
+            f(i.spearman_heat_load_kj_cm2)
+        );
+    }
+    println!("| factor | alone: target match / delta-V p99 | all but it: target match / delta-V p99 |\n|---|---|---|");
+    let m = |st: &aerocap::montecarlo::McStats| {
+        format!(
+            "{:.2} % / {} m/s",
+            100.0 * st.target_match_rate,
+            f(st.dv_total_m_s.p99).trim_start_matches('+')
+        )
+    };
+    for o in &r.one_at_a_time {
+        println!("| {} | {} | {} |", o.factor, m(&o.alone), m(&o.all_but));
+    }
+    println!("wrote {}/sensitivity.json, tornado_dv_p99", out.display());
     Ok(())
 }

@@ -167,6 +167,20 @@ pub enum Cmd {
         #[command(flatten)]
         report: ReportArgs,
     },
+    /// What drives failure and the delta-V tail: rank correlations, failure rate by decile
+    /// and one-at-a-time campaigns -> DIR/sensitivity.json, DIR/tornado_dv_p99 plot.
+    Sensitivity {
+        #[command(flatten)]
+        sc: ScenarioArgs,
+        #[arg(long, default_value_t = 1000)]
+        cases: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long)]
+        out: PathBuf,
+        #[command(flatten)]
+        report: ReportArgs,
+    },
     Study {
         /// Which study (only `thesis` for now).
         name: String,

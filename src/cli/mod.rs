@@ -72,6 +72,13 @@ pub fn dispatch(cmd: Cmd) -> CliResult {
             report,
         } => corridor::corridor(&sc, &speeds, &fpas, &out, theoretical_tol_deg, report),
         Cmd::Study { name, sc, out } => study::study(&name, &sc, &out),
+        Cmd::Sensitivity {
+            sc,
+            cases,
+            seed,
+            out,
+            report,
+        } => aim::sensitivity(&sc, cases, seed, &out, report),
         Cmd::Aim {
             sc,
             cases,
