@@ -230,3 +230,56 @@ def run_cases(
         _scenario_text(scenario), _sets(overrides), _to_batches(table), None, BATCH_CASES, cmd
     )
     return _fly(c).table
+
+
+def feasibility(
+    lift_to_drag: Any,
+    speeds: Any = None,
+    v_infinity: Any = None,
+    ballistic_coefficients: Any = None,
+    scenario: ScenarioLike = None,
+    overrides: Optional[Mapping[str, Any]] = None,
+    fpa_bracket: Tuple[float, float] = (-89.0, -0.5),
+    theoretical_tol_deg: float = 0.001,
+) -> pa.Table:
+    """The feasibility chart's table, as ``aerocap feasibility``'s feasibility.parquet: the
+    theoretical corridor over ``speeds`` (interface, the scenario's entry frame) or
+    ``v_infinity`` (arrival, km/s) x ``lift_to_drag`` (x ``ballistic_coefficients``), each
+    ``(start, stop, step)`` or ``"A:B:STEP"``."""
+    v = None if v_infinity is None else _range("v_infinity", v_infinity)
+    sp = None if speeds is None else _range("speeds", speeds)
+    ld = _range("lift_to_drag", lift_to_drag)
+    b = None if ballistic_coefficients is None else _range("ballistic_coefficients", ballistic_coefficients)
+    cmd = _command("feasibility", v_infinity=v, speeds=sp, lift_to_drag=ld, overrides=overrides)
+    lo, hi = fpa_bracket
+    t = _native.feasibility(
+        _scenario_text(scenario), _sets(overrides), v, sp, ld, b,
+        (float(lo), float(hi)), float(theoretical_tol_deg), cmd,
+    )
+    return pa.Table.from_batches([t])
+
+
+def aim(
+    scenario: ScenarioLike = None,
+    overrides: Optional[Mapping[str, Any]] = None,
+    cases: int = 1000,
+    seed: int = 1,
+    candidates: int = 9,
+    tol_deg: float = 0.01,
+) -> Dict[str, Any]:
+    """Where to aim: ``aerocap aim``'s aim.json (the guided corridor, the candidates' Monte
+    Carlo rates on common draws, ``recommended_fpa_deg`` and its 3-sigma margins)."""
+    return json.loads(
+        _native.aim_json(_scenario_text(scenario), _sets(overrides), int(cases), int(seed), int(candidates), float(tol_deg))
+    )
+
+
+def sensitivity(
+    scenario: ScenarioLike = None,
+    overrides: Optional[Mapping[str, Any]] = None,
+    cases: int = 1000,
+    seed: int = 1,
+) -> Dict[str, Any]:
+    """What drives failure: ``aerocap sensitivity``'s sensitivity.json (rank correlations,
+    failure rate by decile, one-at-a-time campaigns)."""
+    return json.loads(_native.sensitivity_json(_scenario_text(scenario), _sets(overrides), int(cases), int(seed)))

@@ -39,3 +39,27 @@ def montecarlo_summary(
 def run_cases(
     table: Any, scenario: ScenarioLike = ..., overrides: Optional[Mapping[str, Any]] = ...
 ) -> pa.Table: ...
+def feasibility(
+    lift_to_drag: Union[Tuple[float, float, float], str],
+    speeds: Optional[Union[Tuple[float, float, float], str]] = ...,
+    v_infinity: Optional[Union[Tuple[float, float, float], str]] = ...,
+    ballistic_coefficients: Optional[Union[Tuple[float, float, float], str]] = ...,
+    scenario: ScenarioLike = ...,
+    overrides: Optional[Mapping[str, Any]] = ...,
+    fpa_bracket: Tuple[float, float] = ...,
+    theoretical_tol_deg: float = ...,
+) -> pa.Table: ...
+def aim(
+    scenario: ScenarioLike = ...,
+    overrides: Optional[Mapping[str, Any]] = ...,
+    cases: int = ...,
+    seed: int = ...,
+    candidates: int = ...,
+    tol_deg: float = ...,
+) -> Dict[str, Any]: ...
+def sensitivity(
+    scenario: ScenarioLike = ...,
+    overrides: Optional[Mapping[str, Any]] = ...,
+    cases: int = ...,
+    seed: int = ...,
+) -> Dict[str, Any]: ...

@@ -52,3 +52,18 @@ def run_cases(
     batch_cases: int,
     command_line: str,
 ) -> Campaign: ...
+def feasibility(
+    toml_text: Optional[str],
+    sets: List[str],
+    v_infinity: Optional[str],
+    speeds: Optional[str],
+    lift_to_drag: str,
+    ballistic_coefficients: Optional[str],
+    fpa_bracket: Tuple[float, float],
+    theoretical_tol_deg: float,
+    command_line: str,
+) -> pa.RecordBatch: ...
+def aim_json(
+    toml_text: Optional[str], sets: List[str], cases: int, seed: int, candidates: int, tol_deg: float
+) -> str: ...
+def sensitivity_json(toml_text: Optional[str], sets: List[str], cases: int, seed: int) -> str: ...

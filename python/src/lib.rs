@@ -242,6 +242,105 @@ fn run_cases(
     Ok(Campaign::new(c))
 }
 
+/// The feasibility chart's table, as `feasibility` (`speeds` interface speeds, or
+/// `v_infinity` arrival speeds, "A:B:S").
+#[pyfunction]
+#[pyo3(signature = (toml_text, sets, v_infinity, speeds, lift_to_drag, ballistic_coefficients, fpa_bracket, theoretical_tol_deg, command_line))]
+#[allow(clippy::too_many_arguments)]
+fn feasibility(
+    py: Python<'_>,
+    toml_text: Option<&str>,
+    sets: Vec<String>,
+    v_infinity: Option<&str>,
+    speeds: Option<&str>,
+    lift_to_drag: &str,
+    ballistic_coefficients: Option<&str>,
+    fpa_bracket: (f64, f64),
+    theoretical_tol_deg: f64,
+    command_line: &str,
+) -> PyResult<PyArrowType<RecordBatch>> {
+    use aerocap::campaign::feasibility::{self as f, FeasibilityAxes, Speeds};
+    use aerocap::campaign::parse_range;
+    let s = load(py, toml_text, &sets)?;
+    let input = |m: String| {
+        let field = leading_field(&m);
+        scenario_error(py, m, &field, None)
+    };
+    let axis = |flag: &str, v: &str| parse_range(flag, v).map(|r| r.values()).map_err(input);
+    let sp = match (v_infinity, speeds) {
+        (Some(v), _) => Speeds::VInfinity(axis("v_infinity", v)?),
+        (None, Some(v)) => Speeds::Interface(axis("speeds", v)?),
+        (None, None) => return Err(input("speeds: give speeds or v_infinity".into())),
+    };
+    let betas = match ballistic_coefficients {
+        Some(b) => axis("ballistic_coefficients", b)?,
+        None => vec![s.vehicle.ballistic_coefficient_kg_m2],
+    };
+    check_tolerance("theoretical_tol_deg", theoretical_tol_deg)
+        .map_err(|m| scenario_error(py, m, "theoretical_tol_deg", None))?;
+    let axes = FeasibilityAxes::new(&s, sp, axis("lift_to_drag", lift_to_drag)?, betas);
+    if axes.points() > f::MAX_FEASIBILITY_POINTS {
+        return Err(input(format!(
+            "points: {} > {}",
+            axes.points(),
+            f::MAX_FEASIBILITY_POINTS
+        )));
+    }
+    let pts = py
+        .detach(|| f::feasibility(&s, &axes, fpa_bracket, theoretical_tol_deg))
+        .map_err(|e| from_scenario(py, &e))?;
+    let md = standard_metadata(&s.to_toml(), command_line);
+    Ok(PyArrowType(batch(
+        f::feasibility_columns(&axes, &pts),
+        &md,
+    )?))
+}
+
+/// `aim`'s report as JSON (`aim.json`).
+#[pyfunction]
+#[pyo3(signature = (toml_text, sets, cases, seed, candidates, tol_deg))]
+fn aim_json(
+    py: Python<'_>,
+    toml_text: Option<&str>,
+    sets: Vec<String>,
+    cases: u64,
+    seed: u64,
+    candidates: usize,
+    tol_deg: f64,
+) -> PyResult<String> {
+    use aerocap::aim::{aim, AimError, AimOptions};
+    let s = load(py, toml_text, &sets)?;
+    let o = AimOptions {
+        cases,
+        seed,
+        candidates,
+        tol_deg,
+    };
+    let r = py.detach(|| aim(&s, &o)).map_err(|e| match e {
+        AimError::Scenario(e) => from_scenario(py, &e),
+        AimError::Campaign(e) => from_campaign(py, e),
+        e => scenario_error(py, e.to_string(), "", None),
+    })?;
+    serde_json::to_string(&r).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// `sensitivity`'s report as JSON (`sensitivity.json`).
+#[pyfunction]
+#[pyo3(signature = (toml_text, sets, cases, seed))]
+fn sensitivity_json(
+    py: Python<'_>,
+    toml_text: Option<&str>,
+    sets: Vec<String>,
+    cases: u64,
+    seed: u64,
+) -> PyResult<String> {
+    let s = load(py, toml_text, &sets)?;
+    let r = py
+        .detach(|| aerocap::sensitivity::sensitivity(&s, cases, seed))
+        .map_err(|e| from_campaign(py, e))?;
+    serde_json::to_string(&r).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
@@ -252,6 +351,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(corridor, m)?)?;
     m.add_function(wrap_pyfunction!(montecarlo, m)?)?;
     m.add_function(wrap_pyfunction!(run_cases, m)?)?;
+    m.add_function(wrap_pyfunction!(feasibility, m)?)?;
+    m.add_function(wrap_pyfunction!(aim_json, m)?)?;
+    m.add_function(wrap_pyfunction!(sensitivity_json, m)?)?;
     m.add_class::<Campaign>()?;
     Ok(())
 }

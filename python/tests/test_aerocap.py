@@ -214,3 +214,21 @@ def test_numpy_scalars_and_arrays_are_numbers():
         }
     )
     assert schedule["guidance"]["bank_schedule_deg"] == [70.0, 80.0]
+
+
+def test_feasibility_equals_cli(tmp_path):
+    cli("feasibility", "--v-infinity", "2:3:0.5", "--lift-to-drag", "0.3:0.5:0.1",
+        "--theoretical-tol-deg", "0.01", "--out", str(tmp_path))
+    ours = aerocap.feasibility((0.3, 0.5, 0.1), v_infinity=(2, 3, 0.5), theoretical_tol_deg=0.01)
+    same_rows(ours, pq.read_table(tmp_path / "feasibility.parquet"))
+    assert ours.num_rows == 9
+
+
+def test_aim_and_sensitivity_equal_cli(tmp_path):
+    capsule = str(ROOT / "data" / "scenarios" / "mars_capsule.toml")
+    cli("aim", "--scenario", capsule, "--cases", "60", "--candidates", "3", "--tol-deg", "0.05",
+        "--out", str(tmp_path / "aim"))
+    ours = aerocap.aim(capsule, cases=60, candidates=3, tol_deg=0.05)
+    assert ours == json.loads((tmp_path / "aim" / "aim.json").read_text())
+    cli("sensitivity", "--cases", "50", "--out", str(tmp_path / "sens"))
+    assert aerocap.sensitivity(cases=50) == json.loads((tmp_path / "sens" / "sensitivity.json").read_text())

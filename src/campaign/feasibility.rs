@@ -147,21 +147,12 @@ pub fn feasibility(
         .collect())
 }
 
-/// Charts drawn per ballistic coefficient (the first ones of the axis).
-pub const MAX_CHARTED_BALLISTIC_COEFFICIENTS: usize = 4;
-
-/// `feasibility.parquet` (one row per point) and, for each of the first
-/// [`MAX_CHARTED_BALLISTIC_COEFFICIENTS`] ballistic coefficients, the width charts with the
-/// g-load, heat-flux and heat-load contours of the limiting trajectories.
-pub fn write_feasibility(
-    dir: &std::path::Path,
-    s: &Scenario,
+/// The columns of `feasibility.parquet` (one row per point).
+pub fn feasibility_columns(
     axes: &FeasibilityAxes,
     pts: &[FeasibilityPoint],
-    command_line: &str,
-) -> Result<Vec<String>, crate::montecarlo::CampaignError> {
-    use crate::output::{write_parquet_atomic, Column};
-    std::fs::create_dir_all(dir).map_err(|e| crate::montecarlo::CampaignError::io(dir, e))?;
+) -> Vec<crate::output::Column> {
+    use crate::output::Column;
     let f = |g: &dyn Fn(&FeasibilityPoint) -> Option<f64>| pts.iter().map(g).collect::<Vec<_>>();
     let mut cols = vec![];
     if axes.v_infinity_km_s.is_some() {
@@ -210,12 +201,30 @@ pub fn write_feasibility(
             f(&|p| p.overshoot.heat_load_kj_cm2),
         ),
     ]);
+    cols
+}
+
+/// Charts drawn per ballistic coefficient (the first ones of the axis).
+pub const MAX_CHARTED_BALLISTIC_COEFFICIENTS: usize = 4;
+
+/// `feasibility.parquet` (one row per point) and, for each of the first
+/// [`MAX_CHARTED_BALLISTIC_COEFFICIENTS`] ballistic coefficients, the width charts with the
+/// g-load, heat-flux and heat-load contours of the limiting trajectories.
+pub fn write_feasibility(
+    dir: &std::path::Path,
+    s: &Scenario,
+    axes: &FeasibilityAxes,
+    pts: &[FeasibilityPoint],
+    command_line: &str,
+) -> Result<Vec<String>, crate::montecarlo::CampaignError> {
+    std::fs::create_dir_all(dir).map_err(|e| crate::montecarlo::CampaignError::io(dir, e))?;
+    let cols = feasibility_columns(axes, pts);
     let mut md = crate::output::standard_metadata(&s.to_toml(), command_line);
     md.push((
         "aerocap:entry_frame".into(),
         format!("{:?}", s.entry.frame).to_lowercase(),
     ));
-    write_parquet_atomic(&dir.join("feasibility.parquet"), cols, &md)?;
+    crate::output::write_parquet_atomic(&dir.join("feasibility.parquet"), cols, &md)?;
     charts(dir, s, axes, pts)
 }
 
