@@ -16,6 +16,14 @@ fn aerocap(args: &[&str]) -> Output {
     bin().args(args).output().expect("run aerocap")
 }
 
+/// The error a refused command reports: the JSON object's `error` with `--json`, else stderr.
+fn error_text(o: &Output) -> String {
+    serde_json::from_slice::<serde_json::Value>(&o.stdout)
+        .ok()
+        .and_then(|v| v["error"].as_str().map(str::to_string))
+        .unwrap_or_else(|| stderr(o))
+}
+
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).to_string()
 }
@@ -132,11 +140,11 @@ fn cli_resume_after_kill_is_exact_and_refuses_another_batch_size() {
         assert_eq!(o.status.success(), ok, "batch {batch}: {}", stderr(&o));
         if !ok {
             assert_eq!(o.status.code(), Some(2));
-            assert!(stderr(&o).contains(names), "{}", stderr(&o));
+            assert!(error_text(&o).contains(names), "{}", error_text(&o));
             continue;
         }
         let r = json(&o);
-        assert!(r["cases_resumed"].as_u64().unwrap() >= 2000, "{r}");
+        assert!(r["run"]["cases_resumed"].as_u64().unwrap() >= 2000, "{r}");
         assert_eq!(ids(&d), (0..4500).collect::<Vec<u64>>());
         assert!(rows(&d.join("cases.parquet")) == rows(&reference.join("cases.parquet")));
         assert_eq!(
@@ -296,7 +304,7 @@ fn cli_corrupted_or_foreign_parts_are_recomputed_and_changed_datasets_refused() 
         let mut a = mc(&d, &args);
         a.extend(["--resume".into(), "--json".into()]);
         let r = json(&run_ok(&a));
-        let why = r["parts_recomputed"].as_array().unwrap();
+        let why = r["run"]["parts_recomputed"].as_array().unwrap();
         assert!(
             why.iter()
                 .any(|w| w.as_str().unwrap().starts_with("part 1:")),
@@ -540,7 +548,7 @@ fn cli_only_own_files_are_removed() {
         a.push("--overwrite".into());
         a
     });
-    assert_eq!(json(&o)["temporaries_removed"], 1);
+    assert_eq!(json(&o)["run"]["temporaries_removed"], 1);
     assert!(
         !stale.exists() && live.exists(),
         "pid 1 is alive: its file is not ours to remove"
@@ -671,7 +679,7 @@ fn invariance_merge_of_shards_equals_the_one_machine_run() {
     for (dirs, needle) in refused {
         let o = m(&dirs);
         assert_eq!(o.status.code(), Some(2));
-        assert!(stderr(&o).contains(needle), "{needle}: {}", stderr(&o));
+        assert!(error_text(&o).contains(needle), "{needle}: {}", error_text(&o));
     }
     let o = m(&[&shards[2], &shards[0], &shards[1]]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -896,7 +904,7 @@ fn cli_run_case_table_matches_simulate() {
             "--quiet",
         ]);
         assert_eq!(o.status.code(), Some(2), "{text}");
-        assert!(stderr(&o).contains(needle), "{needle}: {}", stderr(&o));
+        assert!(error_text(&o).contains(needle), "{needle}: {}", error_text(&o));
         assert!(!d.join("bad/cases.parquet").exists());
     }
     let _ = std::fs::remove_dir_all(&d);
@@ -1101,7 +1109,7 @@ fn cli_case_tables_parse_as_their_writers_meant() {
             "--quiet",
         ]);
         assert_eq!(o.status.code(), Some(2), "{text}");
-        assert!(stderr(&o).contains(needle), "{needle}: {}", stderr(&o));
+        assert!(error_text(&o).contains(needle), "{needle}: {}", error_text(&o));
     }
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -245,7 +245,9 @@ fn cli_compare_checks_every_mode_before_flying() {
     assert!(compare(&[]).status.success());
     let again = compare(&[]);
     assert_eq!(again.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&again.stderr).contains("--overwrite"));
+    // With --json the refusal is the JSON object on stdout.
+    let refusal: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
+    assert!(refusal["error"].as_str().unwrap().contains("--overwrite"), "{refusal}");
     let replaced = compare(&["--overwrite"]);
     assert!(
         replaced.status.success(),
