@@ -591,7 +591,8 @@ fn publish(
         exp,
         target,
         false,
-    );
+    )
+    .with_caption(super::publish::plot_caption(s));
     let mut hist = Publisher::new(
         &dir.join("histories.parquet"),
         md.to_vec(),

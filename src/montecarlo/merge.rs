@@ -346,7 +346,8 @@ fn write_merged(
         Box::new(move |j| whole.id(j)),
         target,
         false,
-    );
+    )
+    .with_caption(super::publish::plot_caption(&s));
     interleave_cases(dirs, total, identity.batch_cases.max(1), &mut cases)?;
     let stats = cases
         .finish(Some(out))?

@@ -53,6 +53,25 @@ struct PlotData {
     captured_apoapses: usize,
     stride: u64,
     scatter: BTreeMap<String, Vec<(f64, f64)>>,
+    /// Sampled cases the scatter cannot show (no apoapsis: crash, hyperbolic; or off scale).
+    off_plot: usize,
+    /// The band, target +- tolerance, km.
+    band: (f64, f64),
+    /// What flew: law, planet, vehicle, target (every title names it).
+    caption: String,
+}
+
+/// The caption of a scenario's campaign plots: law, planet, vehicle, target.
+pub fn plot_caption(s: &crate::scenario::Scenario) -> String {
+    format!(
+        "{}, {}, L/D {}, beta {} kg/m^2, {} x {} km",
+        s.guidance.mode,
+        s.planet.name,
+        s.vehicle.lift_to_drag,
+        s.vehicle.ballistic_coefficient_kg_m2,
+        s.target.apoapsis_altitude_km,
+        s.target.periapsis_altitude_km
+    )
 }
 
 /// Writes one dataset file from batches in case-id order.
@@ -107,8 +126,22 @@ impl Publisher {
                 captured_apoapses: 0,
                 stride: (total / PLOT_SCATTER_POINTS).max(1),
                 scatter: BTreeMap::new(),
+                off_plot: 0,
+                band: (
+                    target_apoapsis_km - tolerance_km,
+                    target_apoapsis_km + tolerance_km,
+                ),
+                caption: String::new(),
             }),
         }
+    }
+
+    /// The plots' titles name `caption` (law, planet, vehicle: [`plot_caption`]).
+    pub fn with_caption(mut self, caption: String) -> Publisher {
+        if let Some(p) = self.plots.as_mut() {
+            p.caption = caption;
+        }
+        self
     }
 
     /// A cases dataset kept as record batches (the Python package): the same checks,
@@ -241,10 +274,13 @@ impl Publisher {
             let a = row
                 .apoapsis_altitude_km
                 .filter(|a| a.is_finite() && *a < plots.hi * 4.0);
-            if let (true, Some(a), Some(fpa)) = (j.is_multiple_of(plots.stride), a, fpa) {
-                if !fpa.is_null(i) {
-                    let points = plots.scatter.entry(row.outcome.to_string()).or_default();
-                    points.push((fpa.value(i), a));
+            if let (true, Some(fpa)) = (j.is_multiple_of(plots.stride), fpa) {
+                match a {
+                    Some(a) if !fpa.is_null(i) => {
+                        let points = plots.scatter.entry(row.outcome.to_string()).or_default();
+                        points.push((fpa.value(i), a));
+                    }
+                    _ => plots.off_plot += 1,
                 }
             }
         }
@@ -291,9 +327,13 @@ impl Drop for Publisher {
 /// Delta-V CDF, apoapsis histogram, entry angle vs apoapsis scatter coloured by outcome.
 fn draw_plots(dir: &Path, stats: &StatsAccumulator, p: &PlotData) -> Result<(), CampaignError> {
     let e = CampaignError::Plot;
+    let title = |what: &str| match p.caption.is_empty() {
+        true => what.to_string(),
+        false => format!("{what}: {}", p.caption),
+    };
     line_plot(
         &dir.join("dv_cdf"),
-        "Post-capture delta-V (captured cases)",
+        &title("Delta-V (captured)"),
         "delta-V [m/s]",
         "cumulative fraction",
         &[Series {
@@ -308,35 +348,51 @@ fn draw_plots(dir: &Path, stats: &StatsAccumulator, p: &PlotData) -> Result<(), 
         stairs.push((p.lo + i as f64 * w, k as f64));
         stairs.push((p.lo + (i + 1) as f64 * w, k as f64));
     }
+    let top = p.counts.iter().copied().max().unwrap_or(0) as f64;
+    let edge = |label: String, x: f64| Series {
+        label,
+        points: vec![(x, 0.0), (x, top)],
+    };
     line_plot(
         &dir.join("apoapsis_hist"),
-        "Apoapsis altitude (captured cases)",
+        &title("Apoapsis (captured)"),
         "apoapsis altitude [km]",
         "cases per bin",
-        &[Series {
-            label: format!(
-                "{} of {} captured cases in range",
-                p.counts.iter().sum::<usize>(),
-                p.captured_apoapses
+        &[
+            Series {
+                label: format!(
+                    "{} of {} captured cases in range",
+                    p.counts.iter().sum::<usize>(),
+                    p.captured_apoapses
+                ),
+                points: stairs,
+            },
+            edge(
+                format!("target band {:.0} .. {:.0} km", p.band.0, p.band.1),
+                p.band.0,
             ),
-            points: stairs,
-        }],
+            edge(String::new(), p.band.1),
+        ],
     )
     .map_err(e)?;
     if p.scatter.is_empty() {
         return Ok(());
     }
-    let series: Vec<Series> = p
+    let mut series: Vec<Series> = p
         .scatter
         .iter()
         .map(|(k, v)| Series {
-            label: k.clone(),
+            label: format!("{k} ({})", v.len()),
             points: v.clone(),
         })
         .collect();
+    series.push(Series {
+        label: format!("not shown: {} (no apoapsis, or off scale)", p.off_plot),
+        points: vec![],
+    });
     scatter_plot(
         &dir.join("fpa_vs_apoapsis"),
-        "Entry flight-path angle vs apoapsis",
+        &title("Entry angle vs apoapsis"),
         "entry flight-path angle [deg]",
         "apoapsis altitude [km]",
         &series,

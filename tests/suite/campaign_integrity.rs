@@ -679,7 +679,11 @@ fn invariance_merge_of_shards_equals_the_one_machine_run() {
     for (dirs, needle) in refused {
         let o = m(&dirs);
         assert_eq!(o.status.code(), Some(2));
-        assert!(error_text(&o).contains(needle), "{needle}: {}", error_text(&o));
+        assert!(
+            error_text(&o).contains(needle),
+            "{needle}: {}",
+            error_text(&o)
+        );
     }
     let o = m(&[&shards[2], &shards[0], &shards[1]]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -904,7 +908,11 @@ fn cli_run_case_table_matches_simulate() {
             "--quiet",
         ]);
         assert_eq!(o.status.code(), Some(2), "{text}");
-        assert!(error_text(&o).contains(needle), "{needle}: {}", error_text(&o));
+        assert!(
+            error_text(&o).contains(needle),
+            "{needle}: {}",
+            error_text(&o)
+        );
         assert!(!d.join("bad/cases.parquet").exists());
     }
     let _ = std::fs::remove_dir_all(&d);
@@ -1109,7 +1117,11 @@ fn cli_case_tables_parse_as_their_writers_meant() {
             "--quiet",
         ]);
         assert_eq!(o.status.code(), Some(2), "{text}");
-        assert!(error_text(&o).contains(needle), "{needle}: {}", error_text(&o));
+        assert!(
+            error_text(&o).contains(needle),
+            "{needle}: {}",
+            error_text(&o)
+        );
     }
     let _ = std::fs::remove_dir_all(&d);
 }

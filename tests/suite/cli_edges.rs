@@ -247,7 +247,10 @@ fn cli_compare_checks_every_mode_before_flying() {
     assert_eq!(again.status.code(), Some(2));
     // With --json the refusal is the JSON object on stdout.
     let refusal: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
-    assert!(refusal["error"].as_str().unwrap().contains("--overwrite"), "{refusal}");
+    assert!(
+        refusal["error"].as_str().unwrap().contains("--overwrite"),
+        "{refusal}"
+    );
     let replaced = compare(&["--overwrite"]);
     assert!(
         replaced.status.success(),
