@@ -1317,8 +1317,10 @@ fn cli_merge_killed_midway_then_rerun_completes() {
             })
             .unwrap_or(false)
     };
+    // A kill that lands between two files (one renamed, the next not yet begun) leaves no
+    // temporary: try again until one lands mid-write.
     let mut killed = false;
-    for _ in 0..5 {
+    for _ in 0..10 {
         let _ = std::fs::remove_dir_all(&out);
         let mut child = bin()
             .args(&args)
@@ -1336,11 +1338,13 @@ fn cli_merge_killed_midway_then_rerun_completes() {
         if child.try_wait().unwrap().is_none() {
             child.kill().unwrap();
             let _ = child.wait();
-            killed = true;
-            break;
+            if temporary(&out) {
+                killed = true;
+                break;
+            }
         }
     }
-    assert!(killed, "every merge finished before it could be killed");
+    assert!(killed, "no merge of 10 was killed while it wrote a file");
     assert!(temporary(&out), "the killed merge left its temporary");
     assert!(
         manifest(&out)["complete"] != true,
