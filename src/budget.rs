@@ -107,25 +107,7 @@ pub fn budget(s: &Scenario) -> Budget {
     let a_exit = 1.0 / (2.0 / ra_exit - b.exit_apoapsis_speed_km_s.powi(2) / mu_m);
     let rp_exit = 2.0 * a_exit - ra_exit;
 
-    let tol = s.target.apoapsis_tolerance_km;
-    let apo = s.target.apoapsis_altitude_km;
-    let two_burn: Vec<TwoBurnCase> = [("A", apo - tol), ("B", apo), ("C", apo + tol)]
-        .into_iter()
-        .map(|(label, h_apo)| {
-            let d = post_capture_dv(mu_m, rp_exit, rm + h_apo, rp_t, r_t, 0.0);
-            TwoBurnCase {
-                label: label.to_string(),
-                apoapsis_altitude_km: h_apo,
-                v_apoapsis_before_km_s: d.v_apoapsis_before_km_s,
-                v_apoapsis_after_km_s: d.v_apoapsis_after_km_s,
-                dv_periapsis_raise_km_s: d.periapsis_raise_km_s,
-                v_periapsis_before_km_s: d.v_periapsis_before_km_s,
-                v_periapsis_after_km_s: d.v_periapsis_after_km_s,
-                dv_apoapsis_correction_km_s: d.apoapsis_correction_km_s,
-                dv_total_km_s: d.total_km_s,
-            }
-        })
-        .collect();
+    let two_burn = two_burn_cases(s, rp_exit);
     let v_final = (mu_m * (2.0 / r_t - 1.0 / a_t)).sqrt();
     let plane_change = b
         .plane_change_inclinations_deg
@@ -154,50 +136,12 @@ pub fn budget(s: &Scenario) -> Budget {
     let gain = mr_aero.map(|m| (mr_prop / m - 1.0) * 100.0);
     let reduction = mr_aero.map(|m| (1.0 - m / mr_prop) * 100.0);
 
-    // The thesis's own (erroneous) mass ratio, to show where its percentages came from.
-    let thesis_mr = 1.9229;
-    let mut discrepancies = vec![
-        Discrepancy {
-            quantity: "mass_ratio_propulsive".into(),
-            aerocap: mr_prop,
-            thesis: thesis_mr,
-            why: format!("exp({:.1} / ({} s x {G0_M_S2} m/s^2)) = {mr_prop:.4}; the thesis's 1.9229 does not follow from its own inputs", dv_m * 1000.0, b.isp_s),
-        },
-        Discrepancy {
-            quantity: "final_mass_gain_percent (low end)".into(),
-            aerocap: gain[0],
-            thesis: 76.53,
-            why: "built on the mass ratio 1.9229 instead of 1.9303".into(),
-        },
-        Discrepancy {
-            quantity: "final_mass_gain_percent (high end)".into(),
-            aerocap: gain[1],
-            thesis: 77.16,
-            why: "built on the mass ratio 1.9229 instead of 1.9303".into(),
-        },
-        Discrepancy {
-            quantity: "initial_mass_reduction_percent (low end)".into(),
-            aerocap: reduction[0],
-            thesis: 43.35,
-            why: "built on the mass ratio 1.9229 instead of 1.9303".into(),
-        },
-        Discrepancy {
-            quantity: "initial_mass_reduction_percent (high end)".into(),
-            aerocap: reduction[1],
-            thesis: 43.55,
-            why: "built on the mass ratio 1.9229 instead of 1.9303".into(),
-        },
-        Discrepancy {
-            quantity: "time_to_final_orbit_h".into(),
-            aerocap: b.time_to_final_orbit_s / 3600.0,
-            thesis: 1.6214,
-            why: format!("{} s / 3600 = {:.4} h (arithmetic slip in the thesis)", b.time_to_final_orbit_s, b.time_to_final_orbit_s / 3600.0),
-        },
-    ];
     // The thesis's printed values compare only with the thesis's inputs.
-    if !thesis_inputs(s) {
-        discrepancies.clear();
-    }
+    let discrepancies = if thesis_inputs(s) {
+        thesis_discrepancies(b, dv_m, mr_prop, gain, reduction)
+    } else {
+        Vec::new()
+    };
 
     Budget {
         earth_circular_speed_km_s: ve_circ,
@@ -223,6 +167,91 @@ pub fn budget(s: &Scenario) -> Budget {
         time_to_final_orbit_h: b.time_to_final_orbit_s / 3600.0,
         discrepancies,
     }
+}
+
+/// The two-burn budgets from the exit periapsis to the target orbit, for an exit apoapsis at
+/// target - tolerance, target and target + tolerance (thesis 4.6, cases A, B, C).
+fn two_burn_cases(s: &Scenario, rp_exit: f64) -> Vec<TwoBurnCase> {
+    let mu_m = s.planet.mu_km3_s2;
+    let rm = s.planet.radius_km;
+    let r_t = rm + s.target.apoapsis_altitude_km;
+    let rp_t = rm + s.target.periapsis_altitude_km;
+    let tol = s.target.apoapsis_tolerance_km;
+    let apo = s.target.apoapsis_altitude_km;
+    [("A", apo - tol), ("B", apo), ("C", apo + tol)]
+        .into_iter()
+        .map(|(label, h_apo)| {
+            let d = post_capture_dv(mu_m, rp_exit, rm + h_apo, rp_t, r_t, 0.0);
+            TwoBurnCase {
+                label: label.to_string(),
+                apoapsis_altitude_km: h_apo,
+                v_apoapsis_before_km_s: d.v_apoapsis_before_km_s,
+                v_apoapsis_after_km_s: d.v_apoapsis_after_km_s,
+                dv_periapsis_raise_km_s: d.periapsis_raise_km_s,
+                v_periapsis_before_km_s: d.v_periapsis_before_km_s,
+                v_periapsis_after_km_s: d.v_periapsis_after_km_s,
+                dv_apoapsis_correction_km_s: d.apoapsis_correction_km_s,
+                dv_total_km_s: d.total_km_s,
+            }
+        })
+        .collect()
+}
+
+/// The values the thesis prints (section 4.7, eq. 4.19-4.20), to show where they differ.
+mod thesis_printed {
+    /// The propulsive mass ratio the thesis prints (its own inputs give 1.9303).
+    pub const MASS_RATIO_PROPULSIVE: f64 = 1.9229;
+    /// Final mass gain, %, low and high ends.
+    pub const FINAL_MASS_GAIN_PERCENT: [f64; 2] = [76.53, 77.16];
+    /// Initial mass reduction, %, low and high ends.
+    pub const INITIAL_MASS_REDUCTION_PERCENT: [f64; 2] = [43.35, 43.55];
+    /// Time to the final orbit, h.
+    pub const TIME_TO_FINAL_ORBIT_H: f64 = 1.6214;
+}
+
+/// Where the thesis's printed values differ from the computed ones, and why.
+fn thesis_discrepancies(
+    b: &crate::scenario::BudgetCfg,
+    dv_m: f64,
+    mr_prop: f64,
+    gain: [f64; 2],
+    reduction: [f64; 2],
+) -> Vec<Discrepancy> {
+    use thesis_printed as t;
+    let slip = "built on the mass ratio 1.9229 instead of 1.9303";
+    let mut out = vec![Discrepancy {
+        quantity: "mass_ratio_propulsive".into(),
+        aerocap: mr_prop,
+        thesis: t::MASS_RATIO_PROPULSIVE,
+        why: format!("exp({:.1} / ({} s x {G0_M_S2} m/s^2)) = {mr_prop:.4}; the thesis's 1.9229 does not follow from its own inputs", dv_m * 1000.0, b.isp_s),
+    }];
+    for (i, end) in ["low end", "high end"].into_iter().enumerate() {
+        out.push(Discrepancy {
+            quantity: format!("final_mass_gain_percent ({end})"),
+            aerocap: gain[i],
+            thesis: t::FINAL_MASS_GAIN_PERCENT[i],
+            why: slip.into(),
+        });
+    }
+    for (i, end) in ["low end", "high end"].into_iter().enumerate() {
+        out.push(Discrepancy {
+            quantity: format!("initial_mass_reduction_percent ({end})"),
+            aerocap: reduction[i],
+            thesis: t::INITIAL_MASS_REDUCTION_PERCENT[i],
+            why: slip.into(),
+        });
+    }
+    let hours = b.time_to_final_orbit_s / 3600.0;
+    out.push(Discrepancy {
+        quantity: "time_to_final_orbit_h".into(),
+        aerocap: hours,
+        thesis: t::TIME_TO_FINAL_ORBIT_H,
+        why: format!(
+            "{} s / 3600 = {hours:.4} h (arithmetic slip in the thesis)",
+            b.time_to_final_orbit_s
+        ),
+    });
+    out
 }
 
 /// The readable report.

@@ -9,6 +9,7 @@
 pub mod aim;
 pub mod budget;
 pub mod campaign;
+pub mod data_files;
 pub mod engine;
 pub mod files;
 pub mod frames;

@@ -33,6 +33,9 @@ pub type F64v = wide::f64x8;
 /// Number of cases one SIMD group advances per instruction.
 pub const LANES: usize = if cfg!(aerocap_lanes8) { 8 } else { 4 };
 
+/// Standard gravity, m/s^2 (CGPM 1901): g-load normalisation and the rocket equation.
+pub const G0_M_S2: f64 = 9.80665;
+
 pub use actuator::{BankLimits, BankState};
 pub use atmosphere::{
     AirPoint, AtmosphereError, AtmosphereModel, Cospar, DensityModel, ExponentialBand,

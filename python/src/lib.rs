@@ -259,33 +259,20 @@ fn feasibility(
     theoretical_tol_deg: f64,
     command_line: &str,
 ) -> PyResult<PyArrowType<RecordBatch>> {
-    use aerocap::campaign::feasibility::{self as f, FeasibilityAxes, Speeds};
-    use aerocap::campaign::parse_range;
+    use aerocap::campaign::feasibility::{self as f, AxesText, FeasibilityAxes};
     let s = load(py, toml_text, &sets)?;
-    let input = |m: String| {
+    let text = AxesText {
+        v_infinity,
+        speeds,
+        lift_to_drag,
+        ballistic_coefficients,
+    };
+    let axes = FeasibilityAxes::parse(&s, text, |k| k.to_string()).map_err(|m| {
         let field = leading_field(&m);
         scenario_error(py, m, &field, None)
-    };
-    let axis = |flag: &str, v: &str| parse_range(flag, v).map(|r| r.values()).map_err(input);
-    let sp = match (v_infinity, speeds) {
-        (Some(v), _) => Speeds::VInfinity(axis("v_infinity", v)?),
-        (None, Some(v)) => Speeds::Interface(axis("speeds", v)?),
-        (None, None) => return Err(input("speeds: give speeds or v_infinity".into())),
-    };
-    let betas = match ballistic_coefficients {
-        Some(b) => axis("ballistic_coefficients", b)?,
-        None => vec![s.vehicle.ballistic_coefficient_kg_m2],
-    };
+    })?;
     check_tolerance("theoretical_tol_deg", theoretical_tol_deg)
         .map_err(|m| scenario_error(py, m, "theoretical_tol_deg", None))?;
-    let axes = FeasibilityAxes::new(&s, sp, axis("lift_to_drag", lift_to_drag)?, betas);
-    if axes.points() > f::MAX_FEASIBILITY_POINTS {
-        return Err(input(format!(
-            "points: {} > {}",
-            axes.points(),
-            f::MAX_FEASIBILITY_POINTS
-        )));
-    }
     let pts = py
         .detach(|| f::feasibility(&s, &axes, fpa_bracket, theoretical_tol_deg))
         .map_err(|e| from_scenario(py, &e))?;

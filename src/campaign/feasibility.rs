@@ -47,6 +47,53 @@ impl FeasibilityAxes {
     }
 }
 
+/// The axes as the user writes them (`start:stop:step` each).
+#[derive(Debug, Clone, Copy)]
+pub struct AxesText<'a> {
+    pub v_infinity: Option<&'a str>,
+    pub speeds: Option<&'a str>,
+    pub lift_to_drag: &'a str,
+    /// None: the scenario's ballistic coefficient.
+    pub ballistic_coefficients: Option<&'a str>,
+}
+
+impl FeasibilityAxes {
+    /// Parse the axes of `text` over the scenario `s`, at most [`MAX_FEASIBILITY_POINTS`]
+    /// points; `name` spells each input's name as the caller's user wrote it (a flag or a
+    /// keyword argument), and errors start with it.
+    pub fn parse(
+        s: &Scenario,
+        text: AxesText,
+        name: impl Fn(&str) -> String,
+    ) -> Result<FeasibilityAxes, String> {
+        let axis = |key: &str, v: &str| super::parse_range(&name(key), v).map(|r| r.values());
+        let speeds = match (text.v_infinity, text.speeds) {
+            (Some(v), _) => Speeds::VInfinity(axis("v_infinity", v)?),
+            (None, Some(v)) => Speeds::Interface(axis("speeds", v)?),
+            (None, None) => {
+                return Err(format!(
+                    "{}: give the speed axis, {} or {} (start:stop:step)",
+                    name("speeds"),
+                    name("v_infinity"),
+                    name("speeds")
+                ))
+            }
+        };
+        let betas = match text.ballistic_coefficients {
+            Some(b) => axis("ballistic_coefficients", b)?,
+            None => vec![s.vehicle.ballistic_coefficient_kg_m2],
+        };
+        let axes = FeasibilityAxes::new(s, speeds, axis("lift_to_drag", text.lift_to_drag)?, betas);
+        if axes.points() > MAX_FEASIBILITY_POINTS {
+            return Err(format!(
+                "points: {} > {MAX_FEASIBILITY_POINTS} (the most in one chart)",
+                axes.points()
+            ));
+        }
+        Ok(axes)
+    }
+}
+
 /// How the speed axis is given.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Speeds {

@@ -118,55 +118,12 @@ pub enum Cmd {
         #[command(flatten)]
         report: ReportArgs,
     },
-    /// Whole studies: `study thesis --out DIR` runs the thesis's chapter 4 and writes DIR/report.md.
     /// Feasibility chart: the theoretical corridor width over speed x L/D (x ballistic
     /// coefficient), with the limiting trajectories' loads -> DIR/feasibility.parquet, charts.
-    Feasibility {
-        #[command(flatten)]
-        sc: ScenarioArgs,
-        /// Arrival speeds, start:stop:step, km/s (vis-viva at the interface).
-        #[arg(long, conflicts_with = "speeds")]
-        v_infinity: Option<String>,
-        /// Interface speeds in the scenario's entry frame, start:stop:step, km/s.
-        #[arg(long)]
-        speeds: Option<String>,
-        /// L/D values, start:stop:step.
-        #[arg(long)]
-        lift_to_drag: String,
-        /// Ballistic coefficients, start:stop:step, kg/m^2 [default: the scenario's].
-        #[arg(long)]
-        ballistic_coefficients: Option<String>,
-        /// The entry-angle bracket the bisections search, lo:hi, deg.
-        #[arg(long, default_value = "-89:-0.5", allow_hyphen_values = true)]
-        fpa_bracket: String,
-        #[arg(long)]
-        out: PathBuf,
-        #[arg(long, default_value_t = 0.001)]
-        theoretical_tol_deg: f64,
-        #[command(flatten)]
-        report: ReportArgs,
-    },
+    Feasibility(FeasibilityCmd),
     /// Where to aim: the guided corridor and the entry angle that maximises the Monte Carlo
     /// target match -> DIR/aim.json, DIR/aim_success plot.
-    Aim {
-        #[command(flatten)]
-        sc: ScenarioArgs,
-        /// Monte Carlo cases per candidate aim.
-        #[arg(long, default_value_t = 1000)]
-        cases: u64,
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Candidate aims spread evenly over the guided corridor.
-        #[arg(long, default_value_t = 9)]
-        candidates: usize,
-        /// Bisection tolerance of the guided corridor's edges, deg.
-        #[arg(long, default_value_t = 0.01)]
-        tol_deg: f64,
-        #[arg(long)]
-        out: PathBuf,
-        #[command(flatten)]
-        report: ReportArgs,
-    },
+    Aim(AimCmd),
     /// What drives failure and the delta-V tail: rank correlations, failure rate by decile
     /// and one-at-a-time campaigns -> DIR/sensitivity.json, DIR/tornado_dv_p99 plot.
     Sensitivity {
@@ -181,6 +138,7 @@ pub enum Cmd {
         #[command(flatten)]
         report: ReportArgs,
     },
+    /// Whole studies: `study thesis --out DIR` runs the thesis's chapter 4 and writes DIR/report.md.
     Study {
         /// Which study (only `thesis` for now).
         name: String,
@@ -229,31 +187,7 @@ pub enum Cmd {
         report: ReportArgs,
     },
     /// The same Monte Carlo flown by several guidance laws, compared case by case.
-    Compare {
-        #[command(flatten)]
-        sc: ScenarioArgs,
-        /// Guidance modes, comma-separated (the first is the reference of the paired
-        /// differences).
-        #[arg(long, default_value = "predguid,fnpag")]
-        modes: String,
-        #[arg(long, default_value_t = 1000)]
-        cases: u64,
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// DIR/<mode>/ per law, DIR/compare.md, compare.json and plots.
-        #[arg(long)]
-        out: PathBuf,
-        #[arg(long, default_value_t = 16384)]
-        batch_cases: usize,
-        /// Continue the laws' campaigns (each must be the same campaign).
-        #[arg(long)]
-        resume: bool,
-        /// Replace aerocap's own files of earlier campaigns in each DIR/<mode>/ (nothing else).
-        #[arg(long, conflicts_with = "resume")]
-        overwrite: bool,
-        #[command(flatten)]
-        report: ReportArgs,
-    },
+    Compare(CompareCmd),
     /// Search the law's constants on a Monte Carlo of the scenario's dispersions ->
     /// DIR/<law>.toml (a [guidance.<law>] table), DIR/search.parquet, DIR/tune.json.
     Tune {
@@ -289,4 +223,79 @@ pub enum Cmd {
         #[arg(long)]
         json: bool,
     },
+}
+
+#[derive(Args)]
+pub struct FeasibilityCmd {
+    #[command(flatten)]
+    pub sc: ScenarioArgs,
+    /// Arrival speeds, start:stop:step, km/s (vis-viva at the interface).
+    #[arg(long, conflicts_with = "speeds")]
+    pub v_infinity: Option<String>,
+    /// Interface speeds in the scenario's entry frame, start:stop:step, km/s.
+    #[arg(long)]
+    pub speeds: Option<String>,
+    /// L/D values, start:stop:step.
+    #[arg(long)]
+    pub lift_to_drag: String,
+    /// Ballistic coefficients, start:stop:step, kg/m^2 [default: the scenario's].
+    #[arg(long)]
+    pub ballistic_coefficients: Option<String>,
+    /// The entry-angle bracket the bisections search, lo:hi, deg.
+    #[arg(long, default_value = "-89:-0.5", allow_hyphen_values = true)]
+    pub fpa_bracket: String,
+    #[arg(long)]
+    pub out: PathBuf,
+    #[arg(long, default_value_t = 0.001)]
+    pub theoretical_tol_deg: f64,
+    #[command(flatten)]
+    pub report: ReportArgs,
+}
+
+#[derive(Args)]
+pub struct AimCmd {
+    #[command(flatten)]
+    pub sc: ScenarioArgs,
+    /// Monte Carlo cases per candidate aim.
+    #[arg(long, default_value_t = 1000)]
+    pub cases: u64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Candidate aims spread evenly over the guided corridor.
+    #[arg(long, default_value_t = 9)]
+    pub candidates: usize,
+    /// Bisection tolerance of the guided corridor's edges, deg.
+    #[arg(long, default_value_t = 0.01)]
+    pub tol_deg: f64,
+    #[arg(long)]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub report: ReportArgs,
+}
+
+#[derive(Args)]
+pub struct CompareCmd {
+    #[command(flatten)]
+    pub sc: ScenarioArgs,
+    /// Guidance modes, comma-separated (the first is the reference of the paired
+    /// differences).
+    #[arg(long, default_value = "predguid,fnpag")]
+    pub modes: String,
+    #[arg(long, default_value_t = 1000)]
+    pub cases: u64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// DIR/<mode>/ per law, DIR/compare.md, compare.json and plots.
+    #[arg(long)]
+    pub out: PathBuf,
+    #[arg(long, default_value_t = 16384)]
+    pub batch_cases: usize,
+    /// Continue the laws' campaigns (each must be the same campaign).
+    #[arg(long)]
+    pub resume: bool,
+    /// Replace aerocap's own files of earlier campaigns in each DIR/<mode>/ (nothing else).
+    #[arg(long, conflicts_with = "resume")]
+    pub overwrite: bool,
+    #[command(flatten)]
+    pub report: ReportArgs,
 }

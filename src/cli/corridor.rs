@@ -1,6 +1,6 @@
 //! `aerocap corridor`.
 
-use super::args::{ReportArgs, ScenarioArgs};
+use super::args::{FeasibilityCmd, ReportArgs, ScenarioArgs};
 use super::{command_line, load, print_json, print_stats, CliResult};
 use aerocap::campaign::jobs::{corridor as run_corridor, write_corridor};
 use std::path::Path;
@@ -35,16 +35,6 @@ pub fn corridor(
     Ok(())
 }
 
-/// `aerocap feasibility`'s axes and bisection, as given.
-pub struct FeasibilityArgs<'a> {
-    pub v_infinity: Option<&'a str>,
-    pub speeds: Option<&'a str>,
-    pub lift_to_drag: &'a str,
-    pub ballistic_coefficients: Option<&'a str>,
-    pub fpa_bracket: &'a str,
-    pub tol_deg: f64,
-}
-
 /// The bracket `lo:hi` (deg) of the bisections.
 fn bracket(text: &str) -> Result<(f64, f64), String> {
     let bad = || format!("--fpa-bracket = {text}: expected lo:hi deg with -90 < lo < hi < 0");
@@ -59,39 +49,20 @@ fn bracket(text: &str) -> Result<(f64, f64), String> {
     Ok((lo, hi))
 }
 
-pub fn feasibility(
-    sc: &ScenarioArgs,
-    a: FeasibilityArgs,
-    out: &Path,
-    report: ReportArgs,
-) -> CliResult {
-    use aerocap::campaign::feasibility::{self as f, FeasibilityAxes, Speeds};
-    use aerocap::campaign::parse_range;
-    let s = load(sc)?;
-    let speeds = match (a.v_infinity, a.speeds) {
-        (Some(v), _) => Speeds::VInfinity(parse_range("--v-infinity", v)?.values()),
-        (None, Some(v)) => Speeds::Interface(parse_range("--speeds", v)?.values()),
-        (None, None) => {
-            return Err("give the speed axis: --v-infinity A:B:S or --speeds A:B:S".into())
-        }
+pub fn feasibility(a: &FeasibilityCmd) -> CliResult {
+    use aerocap::campaign::feasibility::{self as f, AxesText, FeasibilityAxes};
+    let s = load(&a.sc)?;
+    let text = AxesText {
+        v_infinity: a.v_infinity.as_deref(),
+        speeds: a.speeds.as_deref(),
+        lift_to_drag: &a.lift_to_drag,
+        ballistic_coefficients: a.ballistic_coefficients.as_deref(),
     };
-    let ld = parse_range("--lift-to-drag", a.lift_to_drag)?.values();
-    let betas = match a.ballistic_coefficients {
-        Some(b) => parse_range("--ballistic-coefficients", b)?.values(),
-        None => vec![s.vehicle.ballistic_coefficient_kg_m2],
-    };
-    aerocap::campaign::check_tolerance("--theoretical-tol-deg", a.tol_deg)?;
-    let axes = FeasibilityAxes::new(&s, speeds, ld, betas);
-    if axes.points() > f::MAX_FEASIBILITY_POINTS {
-        return Err(format!(
-            "{} points: at most {} in one chart",
-            axes.points(),
-            f::MAX_FEASIBILITY_POINTS
-        )
-        .into());
-    }
+    let axes = FeasibilityAxes::parse(&s, text, |k| format!("--{}", k.replace('_', "-")))?;
+    aerocap::campaign::check_tolerance("--theoretical-tol-deg", a.theoretical_tol_deg)?;
+    let (out, report) = (&a.out, a.report);
     let t0 = std::time::Instant::now();
-    let pts = f::feasibility(&s, &axes, bracket(a.fpa_bracket)?, a.tol_deg)?;
+    let pts = f::feasibility(&s, &axes, bracket(&a.fpa_bracket)?, a.theoretical_tol_deg)?;
     let wall_s = t0.elapsed().as_secs_f64();
     let charts = f::write_feasibility(out, &s, &axes, &pts, &command_line())?;
     let with = pts

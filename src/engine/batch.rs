@@ -1,8 +1,9 @@
 //! Batches over threads: chunks of cases, a few lane groups per chunk, rayon over chunks.
 
 use super::case::CaseSpec;
-use super::chunk::{run_chunk, GroupCounters};
+use super::chunk::run_chunk;
 use super::config::RunConfig;
+use super::group::GroupCounters;
 use super::CaseOutput;
 use rayon::prelude::*;
 use std::sync::atomic::AtomicU64;

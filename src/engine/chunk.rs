@@ -8,13 +8,14 @@ use super::config::RunConfig;
 use super::diagnostics::{CaseDiagnostics, GuidanceDiagnostics, PerturbationDiagnostics};
 use super::events;
 use super::gauss_markov::{decay, normal_pairs, GmLane};
+use super::group::{Group, GroupCounters, Slot};
 use super::lanes::{get, lanes_of, mask_of, set, Lanes};
 use super::navigation::NavLane;
 use super::pass::guidance_pass;
 use super::record::Trajectory;
 use super::summary::{summarize, ExitState, LaneEnd, LaneStatus};
 use super::CaseOutput;
-use crate::guidance::law::{LaneGuidance, LaneStart, Via};
+use crate::guidance::law::{LaneStart, Via};
 use aerocap_kernels::actuator::slew;
 use aerocap_kernels::{rk4, AtmosphereModel, Dynamics, F64v, State, LANES};
 use glam::DVec3;
@@ -27,88 +28,6 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// (512 cases) 93 %, for 0-8 % more cases per CPU-second (PredGuid and FNPAG, alternated)
 /// and 6 MB more peak memory on a 100,000-case Monte Carlo (64 against 57 MB).
 pub const GROUPS_PER_CHUNK: usize = 64;
-
-/// Counters for throughput reports.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct GroupCounters {
-    /// RK4 steps of whole groups (each advances every lane of its group).
-    pub group_steps: u64,
-    /// Sum over lanes of the steps taken while active.
-    pub lane_steps: u64,
-    /// Derivative evaluations of whole groups (4 per RK4 step).
-    pub group_derivative_evals: u64,
-    /// Predictor vector RK4 steps, and summed over the slots predicting.
-    pub predictor_group_steps: u64,
-    pub predictor_lane_steps: u64,
-    /// Group steps in which a lane slot waited for the refill alignment.
-    pub idle_lane_steps: u64,
-}
-
-impl GroupCounters {
-    pub fn add(&mut self, o: &GroupCounters) {
-        self.group_steps += o.group_steps;
-        self.lane_steps += o.lane_steps;
-        self.group_derivative_evals += o.group_derivative_evals;
-        self.predictor_group_steps += o.predictor_group_steps;
-        self.predictor_lane_steps += o.predictor_lane_steps;
-        self.idle_lane_steps += o.idle_lane_steps;
-    }
-}
-
-/// The case a lane flies.
-pub(crate) struct Slot {
-    pub gm: Option<GmLane>,
-    /// The case's density profile weight (0: mean profile) and its base density factor.
-    pub profile_weight: f64,
-    pub base_density_scale: f64,
-    pub density_step: Option<crate::engine::DensityStep>,
-    pub case: usize,
-    pub steps: u64,
-    pub trajectory: Option<Trajectory>,
-    pub guidance: Option<Box<dyn LaneGuidance>>,
-    pub predictions: u64,
-    pub predictor_steps: u64,
-    /// The first located exit.
-    pub exit: Option<ExitState>,
-    /// Navigation errors (None: the guidance reads the truth).
-    pub nav: Option<NavLane>,
-    pub target_normal: DVec3,
-    /// The ballistic coefficient the guidance believes, kg/m^2.
-    pub nominal_beta_kg_m2: f64,
-    /// Closed loop: what the passes saw; Gauss-Markov: the perturbation flown.
-    pub diag: Option<GuidanceDiagnostics>,
-    pub perturbation: Option<PerturbationDiagnostics>,
-}
-
-impl Slot {
-    /// The truth density factor now (None: constant, the case's `density_scale` as loaded):
-    /// base x Gauss-Markov (1 + delta) x the profile factor at the lane's altitude x the
-    /// density step once its time has come.
-    fn density_scale(&self, cfg: &RunConfig, r_km: [f64; 3], t_s: f64) -> Option<f64> {
-        let step = self
-            .density_step
-            .filter(|d| t_s >= d.after_s)
-            .map_or(1.0, |d| d.factor);
-        if self.gm.is_none() && self.profile_weight == 0.0 && self.density_step.is_none() {
-            return None;
-        }
-        let base = self
-            .gm
-            .as_ref()
-            .map_or(self.base_density_scale, GmLane::scale);
-        if self.profile_weight == 0.0 {
-            return Some(base * step);
-        }
-        let h = DVec3::from(r_km).length() - cfg.planet.radius_km;
-        Some(base * cfg.atmosphere.profile_factor(h, self.profile_weight) * step)
-    }
-}
-
-/// One group: its SIMD lanes and the cases in them.
-pub(crate) struct Group {
-    pub lanes: Lanes,
-    pub slots: [Option<Slot>; LANES],
-}
 
 /// What every step of a chunk shares.
 struct StepCtx<'a> {
@@ -227,12 +146,50 @@ impl Group {
     ) {
         let cfg = ctx.cfg;
         let dy = &ctx.dy;
-        let active_flags = self.active_flags();
-        let active = mask_of(active_flags);
+        let active = mask_of(self.active_flags());
+        let h = F64v::splat(cfg.step_s).min(F64v::splat(cfg.max_time_s) - self.lanes.t);
+        self.advance_density(ctx, h);
+        // The actuator: the bank at mid-step is what the step flies.
+        let act1 = if cfg.actuator.is_ideal() {
+            None
+        } else {
+            let lanes = &mut self.lanes;
+            let (a1, mid) = slew(lanes.act, lanes.bank_cmd, lanes.via, h, cfg.actuator);
+            let (s, c) = mid.sin_cos();
+            lanes.p.cos_bank = active.select(c, lanes.p.cos_bank);
+            lanes.p.sin_bank = active.select(s, lanes.p.sin_bank);
+            Some(a1)
+        };
+        dead_reckoning(dy, &mut self.lanes, &mut self.slots, active, h);
+        let (y1, d0) = rk4::step_with_diagnostics(dy, &self.lanes.y, &self.lanes.p, h);
+        counters.group_steps += 1;
+        counters.group_derivative_evals += 4;
+        self.lanes.accumulate(active, &d0);
+        for (lane, slot) in self.slots.iter_mut().enumerate() {
+            if let Some(s) = slot.as_mut() {
+                if let (Some(p), Some(g)) = (s.perturbation.as_mut(), s.gm.as_ref()) {
+                    p.step(g.delta(), get(d0.dynamic_pressure_pa, lane));
+                }
+            }
+        }
+        let located = self.locate_events(ctx, active, h, y1, &d0, counters);
+        let ev = self.commit(ctx, active, h, act1, located);
+        let mut any_record = false;
+        for lane in lanes_of(active) {
+            let s = self.slots[lane].as_mut().expect("active lane has a slot");
+            s.steps += 1;
+            any_record |= s.trajectory.is_some();
+        }
+        counters.lane_steps += active.to_bitmask().count_ones() as u64;
+        if any_record || ev.ended.any() || ev.exit.any() {
+            self.end_of_step(ctx, &ev, out);
+        }
+    }
+
+    /// The Gauss-Markov density: advance by this step's planet-relative path length; with the
+    /// profile factor at the step's start altitude, held over the step.
+    fn advance_density(&mut self, ctx: &StepCtx, h: F64v) {
         let lanes = &mut self.lanes;
-        let h = F64v::splat(cfg.step_s).min(F64v::splat(cfg.max_time_s) - lanes.t);
-        // Gauss-Markov density: advance by this step's planet-relative path length; with the
-        // profile factor at the step's start altitude, held over the step.
         let phi = self
             .slots
             .iter()
@@ -245,7 +202,7 @@ impl Group {
                         .and_then(|s| s.gm.as_ref())
                         .map_or(0.0, GmLane::inverse_length_per_km)
                 }));
-                decay(dy.relative_velocity(&lanes.y).norm() * h, inv_l)
+                decay(ctx.dy.relative_velocity(&lanes.y).norm() * h, inv_l)
             });
         let pairs = phi.and_then(|_| gm_pairs(&mut self.slots));
         for (lane, slot) in self.slots.iter_mut().enumerate() {
@@ -255,34 +212,24 @@ impl Group {
                 let pair = pairs.map(|(a, b)| (get(a, lane), get(b, lane)));
                 g.advance_with(get(phi, lane), pair.filter(|_| g.wants_pair()));
             }
-            if let Some(k) = s.density_scale(cfg, lanes.y.r.lane(lane), get(lanes.t, lane)) {
+            if let Some(k) = s.density_scale(ctx.cfg, lanes.y.r.lane(lane), get(lanes.t, lane)) {
                 set(&mut lanes.p.density_scale, lane, k);
             }
         }
-        // The actuator: the bank at mid-step is what the step flies.
-        let act1 = if cfg.actuator.is_ideal() {
-            None
-        } else {
-            let (a1, mid) = slew(lanes.act, lanes.bank_cmd, lanes.via, h, cfg.actuator);
-            let (s, c) = mid.sin_cos();
-            lanes.p.cos_bank = active.select(c, lanes.p.cos_bank);
-            lanes.p.sin_bank = active.select(s, lanes.p.sin_bank);
-            Some(a1)
-        };
-        dead_reckoning(dy, lanes, &mut self.slots, active, h);
-        let (mut y1, d0) = rk4::step_with_diagnostics(dy, &lanes.y, &lanes.p, h);
-        counters.group_steps += 1;
-        counters.group_derivative_evals += 4;
-        lanes.accumulate(active, &d0);
-        for (lane, slot) in self.slots.iter_mut().enumerate() {
-            if let Some(s) = slot.as_mut() {
-                if let (Some(p), Some(g)) = (s.perturbation.as_mut(), s.gm.as_ref()) {
-                    p.step(g.delta(), get(d0.dynamic_pressure_pa, lane));
-                }
-            }
-        }
+    }
 
-        let radius = F64v::splat(cfg.planet.radius_km);
+    /// The step's crashes and exits, located on the surface or the interface.
+    fn locate_events(
+        &self,
+        ctx: &StepCtx,
+        active: F64v,
+        h: F64v,
+        mut y1: State,
+        d0: &aerocap_kernels::Diagnostics,
+        counters: &mut GroupCounters,
+    ) -> Located {
+        let lanes = &self.lanes;
+        let radius = F64v::splat(ctx.cfg.planet.radius_km);
         let alt1 = y1.r.norm() - radius;
         let crash = active & alt1.simd_le(F64v::ZERO);
         let inside = mask_of(lanes.inside);
@@ -296,7 +243,7 @@ impl Group {
         if event.any() {
             let target = crash.select(F64v::ZERO, F64v::splat(ctx.iface));
             let (ye, tau, evals) = events::locate(
-                dy,
+                &ctx.dy,
                 &lanes.y,
                 &lanes.p,
                 h,
@@ -309,51 +256,62 @@ impl Group {
             y1 = State::select(event, &ye, &y1);
             t1 = event.select(lanes.t + tau, t1);
         }
-        let finite = y1.finite_mask() & t1.is_finite();
+        Located {
+            y1,
+            t1,
+            alt1,
+            crash,
+            exit,
+        }
+    }
+
+    /// Commit the finite lanes' steps, arm or clear their interface flags, and say which
+    /// lanes end.
+    fn commit(
+        &mut self,
+        ctx: &StepCtx,
+        active: F64v,
+        h: F64v,
+        act1: Option<aerocap_kernels::actuator::BankState>,
+        at: Located,
+    ) -> Events {
+        let cfg = ctx.cfg;
+        let lanes = &mut self.lanes;
+        let event = at.crash | at.exit;
+        let finite = at.y1.finite_mask() & at.t1.is_finite();
         let commit = active & finite;
         let failed = active & !finite;
-        lanes.y = State::select(commit, &y1, &lanes.y);
-        lanes.t = commit.select(t1, lanes.t);
+        lanes.y = State::select(commit, &at.y1, &lanes.y);
+        lanes.t = commit.select(at.t1, lanes.t);
         if let Some(a1) = act1 {
             lanes.act.bank_rad = commit.select(a1.bank_rad, lanes.act.bank_rad);
             lanes.act.rate_rad_s = commit.select(a1.rate_rad_s, lanes.act.rate_rad_s);
         }
         let time_up = lanes.t.simd_ge(F64v::splat(cfg.max_time_s));
-        let stops = if cfg.stop_at_exit { event } else { crash };
+        let stops = if cfg.stop_at_exit { event } else { at.crash };
         let ended = active & (stops | time_up | failed);
-
         // Located events moved their lanes' states; without one every committed lane is where
         // its step ended (only committed lanes read this).
         let alt_now = if event.any() {
-            lanes.y.r.norm() - radius
+            lanes.y.r.norm() - F64v::splat(cfg.planet.radius_km)
         } else {
-            alt1
+            at.alt1
         };
         let below = alt_now.simd_lt(F64v::splat(ctx.iface)).to_bitmask();
-        let exit_bits = exit.to_bitmask();
+        let exit_bits = at.exit.to_bitmask();
         for lane in lanes_of(commit) {
             // An exit clears the flag, so that only a new descent below the interface arms
             // the next one (the located exit state may sit a hair below it).
             let bit = 1 << lane;
             lanes.inside[lane] = exit_bits & bit == 0 && (lanes.inside[lane] || below & bit != 0);
         }
-        let mut any_record = false;
-        for lane in lanes_of(active) {
-            let s = self.slots[lane].as_mut().expect("active lane has a slot");
-            s.steps += 1;
-            any_record |= s.trajectory.is_some();
-        }
-        counters.lane_steps += active.to_bitmask().count_ones() as u64;
-        if any_record || ended.any() || exit.any() {
-            let ev = Events {
-                commit,
-                ended,
-                failed,
-                crash,
-                exit,
-                h,
-            };
-            self.end_of_step(ctx, &ev, out);
+        Events {
+            commit,
+            ended,
+            failed,
+            crash: at.crash,
+            exit: at.exit,
+            h,
         }
     }
 
@@ -480,6 +438,16 @@ fn dead_reckoning(
 }
 
 /// The masks of one step's outcome.
+/// A step's end states with its crashes and exits located.
+struct Located {
+    y1: State,
+    t1: F64v,
+    /// Altitude at the unlocated step end, km.
+    alt1: F64v,
+    crash: F64v,
+    exit: F64v,
+}
+
 struct Events {
     commit: F64v,
     ended: F64v,

@@ -8,8 +8,7 @@ use aerocap_kernels::{AtmosphereModel, BankLimits, HeatingModel, Planet, WindTab
 use glam::DVec3;
 use std::sync::Arc;
 
-/// Standard gravity, m/s^2 (CGPM 1901): g-load normalisation and the rocket equation.
-pub const G0_M_S2: f64 = 9.80665;
+pub use aerocap_kernels::G0_M_S2;
 
 /// The plane the final orbit should lie in (thesis eq. 4.7's n_dp).
 #[derive(Debug, Clone, Copy, PartialEq)]

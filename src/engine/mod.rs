@@ -15,6 +15,7 @@ mod config;
 mod diagnostics;
 mod events;
 mod gauss_markov;
+mod group;
 mod lanes;
 mod navigation;
 mod pass;

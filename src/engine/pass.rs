@@ -2,9 +2,9 @@
 //! choose their bank; all their prediction requests are served together, densely packed in
 //! SIMD vectors whatever group they come from; then lateral control and the command.
 
-use super::chunk::{Group, GroupCounters};
 use super::config::RunConfig;
 use super::diagnostics::PassTruth;
+use super::group::{Group, GroupCounters, Slot};
 use super::lanes::get;
 use crate::guidance::law::{GuidanceLaw, Nav, Request};
 use crate::guidance::predictor::{
@@ -41,6 +41,16 @@ fn fill_model_density<A: DensityModel>(
     }
 }
 
+/// The lane has guidance and is at one of its passes.
+fn at_pass(s: &Option<Slot>, every: u64) -> bool {
+    s.as_ref()
+        .is_some_and(|s| s.guidance.is_some() && s.steps % every == 0)
+}
+
+/// Each lane's navigation at a pass, by group (with its actuator rate), and the law's first
+/// prediction requests.
+type Navs = Vec<[Option<(Nav, f64)>; LANES]>;
+
 pub(crate) fn guidance_pass<A: DensityModel>(
     dy: &Dynamics<'_, A>,
     cfg: &RunConfig,
@@ -50,46 +60,15 @@ pub(crate) fn guidance_pass<A: DensityModel>(
     counters: &mut GroupCounters,
 ) {
     let every = law.pass_every_steps();
-    let at_pass = |s: &Option<super::chunk::Slot>| {
-        s.as_ref()
-            .is_some_and(|s| s.guidance.is_some() && s.steps % every == 0)
-    };
     // Most steps have no lane at a pass (passes come every `every` steps, lanes refilled in
     // alignment): nothing to build.
-    if !groups.iter().any(|g| g.slots.iter().any(at_pass)) {
+    if !groups
+        .iter()
+        .any(|g| g.slots.iter().any(|s| at_pass(s, every)))
+    {
         return;
     }
-    // Navigation and `begin` for every lane at a pass.
-    let mut navs: Vec<[Option<(Nav, f64)>; LANES]> = Vec::with_capacity(groups.len());
-    let mut queue: VecDeque<((usize, usize), Job)> = VecDeque::new();
-    for (gi, g) in groups.iter_mut().enumerate() {
-        let at_pass: [bool; LANES] = std::array::from_fn(|i| at_pass(&g.slots[i]));
-        let mut row: [Option<(Nav, f64)>; LANES] = [None; LANES];
-        if at_pass.iter().any(|&a| a) {
-            // Sensed aerodynamic acceleration of the truth (what an accelerometer measures).
-            let (a_aero, _) = dy.aero_acceleration(&g.lanes.y, &g.lanes.p);
-            for lane in 0..LANES {
-                if !at_pass[lane] {
-                    continue;
-                }
-                let truth = g.lanes.nav(dy, lane, &a_aero);
-                let rate = get(g.lanes.act.rate_rad_s, lane);
-                let s = g.slots[lane].as_ref().expect("lane at a pass has a slot");
-                let nav = s.nav.as_ref().map_or(truth, |n| n.navigate(&truth, dy));
-                row[lane] = Some((nav, rate));
-            }
-            fill_model_density(dy, &mut row);
-            for (lane, entry) in row.iter().enumerate() {
-                let Some((nav, rate)) = entry else { continue };
-                let s = g.slots[lane].as_mut().expect("lane at a pass has a slot");
-                let guidance = s.guidance.as_mut().expect("lane at a pass has guidance");
-                if let Request::Predict(r) = guidance.begin(nav) {
-                    queue.push_back(((gi, lane), job(nav, *rate, r)));
-                }
-            }
-        }
-        navs.push(row);
-    }
+    let (navs, mut queue) = begin(dy, groups, every);
     if navs.iter().all(|r| r.iter().all(Option::is_none)) {
         return;
     }
@@ -125,10 +104,53 @@ pub(crate) fn guidance_pass<A: DensityModel>(
     counters.predictor_group_steps += pc.group_steps;
     counters.predictor_lane_steps += pc.lane_steps;
     counters.group_derivative_evals += 4 * pc.group_steps;
-    // Lateral control and command incorporation.
+    finish(cfg, law, groups, &navs, every);
+}
+
+/// Navigation and `begin` for every lane at a pass.
+fn begin<A: DensityModel>(
+    dy: &Dynamics<'_, A>,
+    groups: &mut [Group],
+    every: u64,
+) -> (Navs, VecDeque<((usize, usize), Job)>) {
+    let mut navs: Navs = Vec::with_capacity(groups.len());
+    let mut queue: VecDeque<((usize, usize), Job)> = VecDeque::new();
+    for (gi, g) in groups.iter_mut().enumerate() {
+        let at_pass: [bool; LANES] = std::array::from_fn(|i| at_pass(&g.slots[i], every));
+        let mut row: [Option<(Nav, f64)>; LANES] = [None; LANES];
+        if at_pass.iter().any(|&a| a) {
+            // Sensed aerodynamic acceleration of the truth (what an accelerometer measures).
+            let (a_aero, _) = dy.aero_acceleration(&g.lanes.y, &g.lanes.p);
+            for lane in 0..LANES {
+                if !at_pass[lane] {
+                    continue;
+                }
+                let truth = g.lanes.nav(dy, lane, &a_aero);
+                let rate = get(g.lanes.act.rate_rad_s, lane);
+                let s = g.slots[lane].as_ref().expect("lane at a pass has a slot");
+                let nav = s.nav.as_ref().map_or(truth, |n| n.navigate(&truth, dy));
+                row[lane] = Some((nav, rate));
+            }
+            fill_model_density(dy, &mut row);
+            for (lane, entry) in row.iter().enumerate() {
+                let Some((nav, rate)) = entry else { continue };
+                let s = g.slots[lane].as_mut().expect("lane at a pass has a slot");
+                let guidance = s.guidance.as_mut().expect("lane at a pass has guidance");
+                if let Request::Predict(r) = guidance.begin(nav) {
+                    queue.push_back(((gi, lane), job(nav, *rate, r)));
+                }
+            }
+        }
+        navs.push(row);
+    }
+    (navs, queue)
+}
+
+/// Lateral control and command incorporation.
+fn finish(cfg: &RunConfig, law: &dyn GuidanceLaw, groups: &mut [Group], navs: &Navs, every: u64) {
     let period_s = every as f64 * cfg.step_s;
     let limits = law.bank_limits_rad();
-    for (g, row) in groups.iter_mut().zip(&navs) {
+    for (g, row) in groups.iter_mut().zip(navs) {
         for (lane, entry) in row.iter().enumerate() {
             let Some((nav, _)) = entry else { continue };
             let s = g.slots[lane].as_mut().expect("lane at a pass has a slot");

@@ -8,6 +8,7 @@
 
 pub mod common;
 pub mod derived;
+pub mod entry;
 pub mod fnpag;
 pub mod law;
 pub mod predguid;

@@ -253,6 +253,25 @@ pub struct CampaignReport {
     pub already_complete: bool,
 }
 
+impl CampaignReport {
+    /// A report of a campaign of `n` cases in `dir` that has flown nothing yet.
+    fn started(dir: &Path, n: u64, temporaries_removed: usize) -> CampaignReport {
+        CampaignReport {
+            dir: dir.to_path_buf(),
+            stats: None,
+            cases_in_shard: n,
+            cases_run: 0,
+            cases_resumed: 0,
+            parts_recomputed: vec![],
+            temporaries_removed,
+            wall_s: 0.0,
+            cases_per_s: 0.0,
+            complete: false,
+            already_complete: false,
+        }
+    }
+}
+
 /// aerocap's published files in a campaign directory (besides parts/).
 pub const OUTPUT_FILES: [&str; 3] = ["cases.parquet", "summary.json", "histories.parquet"];
 const PLOT_STEMS: [&str; 3] = ["dv_cdf", "apoapsis_hist", "fpa_vs_apoapsis"];
@@ -468,19 +487,7 @@ pub fn run_campaign(
     let n = shard.len(source.total());
     let cfg = Arc::new(crate::setup::run_config(s)?);
     let (lock, mut manifest, temps) = open_dir(s, &identity, o)?;
-    let mut report = CampaignReport {
-        dir: o.out.clone(),
-        stats: None,
-        cases_in_shard: n,
-        cases_run: 0,
-        cases_resumed: 0,
-        parts_recomputed: vec![],
-        temporaries_removed: temps,
-        wall_s: 0.0,
-        cases_per_s: 0.0,
-        complete: false,
-        already_complete: false,
-    };
+    let mut report = CampaignReport::started(&o.out, n, temps);
     if manifest.complete {
         verify_outputs(&o.out, &manifest)?;
         report.complete = true;
@@ -547,19 +554,25 @@ pub fn run_campaign(
     progress.finish();
     let stats = publish(s, shard, n, &o.out, &parts_dir, n_parts, &md)?;
     write_summary(&o.out, &stats)?;
-    for f in OUTPUT_FILES {
-        let p = o.out.join(f);
-        if p.exists() {
-            manifest.outputs.insert(f.to_string(), sha256_file(&p)?);
-        }
-    }
-    manifest.complete = true;
-    manifest.write(&o.out)?;
+    seal(&o.out, &mut manifest)?;
     remove_parts(&parts_dir, &campaign);
     drop(lock);
     report.stats = Some(stats);
     report.complete = true;
     Ok(finish_report(report, start))
+}
+
+/// Record the published outputs' hashes in the manifest and mark the campaign complete.
+fn seal(dir: &Path, manifest: &mut Manifest) -> Result<(), CampaignError> {
+    for f in OUTPUT_FILES {
+        let p = dir.join(f);
+        if p.exists() {
+            manifest.outputs.insert(f.to_string(), sha256_file(&p)?);
+        }
+    }
+    manifest.complete = true;
+    manifest.write(dir)?;
+    Ok(())
 }
 
 fn finish_report(mut r: CampaignReport, start: Instant) -> CampaignReport {

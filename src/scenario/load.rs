@@ -69,15 +69,9 @@ fn merge(dst: &mut toml::Table, src: toml::Table, path: &str) -> Result<(), Scen
     Ok(())
 }
 
-/// The planets as data: `planet.name` -> its file (planet, atmosphere, heating tables).
-pub const PLANETS: &[(&str, &str)] = &[
-    ("mars", include_str!("../../data/planets/mars.toml")),
-    ("venus", include_str!("../../data/planets/venus.toml")),
-    ("earth", include_str!("../../data/planets/earth.toml")),
-    ("titan", include_str!("../../data/planets/titan.toml")),
-    ("uranus", include_str!("../../data/planets/uranus.toml")),
-    ("neptune", include_str!("../../data/planets/neptune.toml")),
-];
+/// The planets as data: `planet.name` -> its file (planet, atmosphere, heating tables), one
+/// entry per file of data/planets/.
+pub use crate::data_files::PLANETS;
 
 /// `planet.name` as the user file or the last `--set planet.name=` gives it.
 fn planet_name(user: Option<&toml::Table>, sets: &[String]) -> Option<String> {

@@ -39,30 +39,9 @@ pub fn cospar_thesis(interface_altitude_km: f64) -> Result<Cospar, SetupError> {
     Ok(Cospar::try_new(bands, interface_altitude_km)?)
 }
 
-/// Density tables shipped in `data/atmosphere/`, named `builtin:<name>` in
-/// `atmosphere.table_file` (the planet files use them).
-pub const BUILTIN_TABLES: &[(&str, &str)] = &[
-    (
-        "venus_gram_mean",
-        include_str!("../../data/atmosphere/venus_gram_mean.csv"),
-    ),
-    (
-        "earth_gram_mean",
-        include_str!("../../data/atmosphere/earth_gram_mean.csv"),
-    ),
-    (
-        "titan_gram_envelope",
-        include_str!("../../data/atmosphere/titan_gram_envelope.csv"),
-    ),
-    (
-        "uranus_gram_envelope",
-        include_str!("../../data/atmosphere/uranus_gram_envelope.csv"),
-    ),
-    (
-        "neptune_gram_mean",
-        include_str!("../../data/atmosphere/neptune_gram_mean.csv"),
-    ),
-];
+/// Density tables shipped in `data/atmosphere/` (one entry per CSV file there), named
+/// `builtin:<name>` in `atmosphere.table_file` (the planet files use them).
+pub use crate::data_files::BUILTIN_TABLES;
 
 /// The text of a `builtin:<name>` table (None: a file path, or an unknown name).
 pub fn builtin_table(path: &str) -> Option<&'static str> {

@@ -165,7 +165,8 @@ fn level(kind: DistributionKind, sigma: f64, half_width: f64) -> f64 {
     }
 }
 
-/// The stress cases of a candidate (label, case), from its nominal flight `rows`.
+/// The stress cases of a candidate (label, case), from its nominal flight `rows`: the
+/// nominal, density steps along the exit leg, the entry errors and the factor errors.
 fn stresses(
     s: &Scenario,
     cfg: &RunConfig,
@@ -190,6 +191,13 @@ fn stresses(
             }
         }
     }
+    entry_stresses(s, cfg, &mut out);
+    factor_stresses(s, &nominal, &mut out);
+    out
+}
+
+/// The entry-angle and entry-speed errors at their stress levels, each sign.
+fn entry_stresses(s: &Scenario, cfg: &RunConfig, out: &mut Vec<(String, CaseSpec)>) {
     let d = &s.dispersions;
     let mut entry = |name: &str, dx: f64, apply: &dyn Fn(&mut Scenario, f64)| {
         for sign in [-1.0, 1.0] {
@@ -228,6 +236,11 @@ fn stresses(
             }
         });
     }
+}
+
+/// The density-bias, L/D and ballistic-coefficient factors at their stress levels.
+fn factor_stresses(s: &Scenario, nominal: &CaseSpec, out: &mut Vec<(String, CaseSpec)>) {
+    let d = &s.dispersions;
     let factors = [
         (
             "density bias",
@@ -269,7 +282,6 @@ fn stresses(
             out.push((format!("{name} x{f:.3}"), c));
         }
     }
-    out
 }
 
 /// One candidate's verdict: stress cases matched, of how many, and the first that did not.

@@ -248,6 +248,16 @@ fn configurations(
         )?;
         runs.push((ld, beta, r));
     }
+    overlay_figures(base, &overlay, rep)?;
+    Ok(runs)
+}
+
+/// Thesis 4.3, figures 4.19-4.25: the five configurations' trajectories overlaid.
+fn overlay_figures(
+    base: &Scenario,
+    overlay: &[(String, Trajectory, Summary)],
+    rep: &mut Report,
+) -> Result<(), StudyError> {
     let e = &base.entry;
     let _ = writeln!(
         rep.md,
@@ -326,7 +336,7 @@ fn configurations(
         let ss: Vec<Series> = overlay.iter().map(|(l, t, _)| series(t, l, f)).collect();
         rep.plot(stem, title, yl, &ss, &cap)?;
     }
-    Ok(runs)
+    Ok(())
 }
 
 /// Thesis 4.4: outcome tables, maps and the capturable / theoretical corridors.
@@ -350,6 +360,13 @@ fn corridors(runs: &[(f64, f64, CorridorRun)], rep: &mut Report) -> Result<(), S
         );
     }
     let _ = writeln!(rep.md);
+    map_figures(runs, rep);
+    capturable(runs, rep)
+}
+
+/// The corridor map of each configuration, with what it shows at each end.
+fn map_figures(runs: &[(f64, f64, CorridorRun)], rep: &mut Report) {
+    let count = |r: &CorridorRun, o: Outcome| r.summaries.iter().filter(|s| s.outcome == o).count();
     for (ld, beta, r) in runs {
         let stem = format!("{}/corridor_map", config_name(*ld, *beta));
         // What the map shows at each end of the angle range, for the fastest and slowest speed.
@@ -379,6 +396,11 @@ fn corridors(runs: &[(f64, f64, CorridorRun)], rep: &mut Report) -> Result<(), S
         );
         rep.figure(&stem, &cap);
     }
+}
+
+/// Thesis 4.4, figures 4.33-4.34: the capturable corridor against L/D and beta, and its
+/// table against the theoretical corridor.
+fn capturable(runs: &[(f64, f64, CorridorRun)], rep: &mut Report) -> Result<(), StudyError> {
     let _ = writeln!(
         rep.md,
         "## Capturable corridor (thesis 4.4, figures 4.33-4.34)\n"

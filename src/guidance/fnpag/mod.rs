@@ -15,9 +15,9 @@ pub mod solve;
 pub use lane::{FnpagLane, Phase};
 pub use params::{FnpagParams, LateralMode, RULES};
 
+use super::entry::{LawContext, LawEntry, ReserveSide, ReserveSpec, Tunable};
 use super::law::{GuidanceLaw, LaneGuidance, LaneStart};
 use super::predictor::PredictorSettings;
-use super::registry::{LawContext, LawEntry, ReserveSide, ReserveSpec, Tunable};
 
 /// What `aerocap tune` searches: the plan's two banks.
 const TUNABLE: &[Tunable] = &[

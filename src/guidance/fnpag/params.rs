@@ -1,12 +1,13 @@
 //! FNPAG's constants: the scenario table `[guidance.fnpag]` (defaults and sources in
 //! data/guidance/fnpag.toml), checked key by key, converted to radians and step counts.
 
+use crate::guidance::common::keys::{check_bank_limits, parse_law_table, EstimatorKeys};
 use crate::guidance::common::EstimatorGains;
 use crate::guidance::derived::{resolve, Auto};
+use crate::guidance::entry::LawContext;
 use crate::guidance::predictor::{PredictorSettings, PredictorTable};
-use crate::guidance::registry::LawContext;
-use crate::scenario::rules::{check_multiple, check_table, Rule};
-use crate::scenario::{from_table, Scenario, ScenarioError};
+use crate::scenario::rules::{check_multiple, Rule};
+use crate::scenario::{Scenario, ScenarioError};
 use serde::Deserialize;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -172,21 +173,13 @@ impl FnpagParams {
 
     /// Parse and check `[guidance.fnpag]`.
     pub fn from_table(table: &toml::Table, ctx: &LawContext) -> Result<Self, ScenarioError> {
-        check_table(PREFIX, table, RULES)?;
-        PredictorTable::parse(PREFIX, table)?;
-        let g: Table = from_table(PREFIX, table.clone())?;
+        let g: Table = parse_law_table(PREFIX, table, RULES)?;
         let s = ctx.scenario;
         let f = |k: &str| format!("{PREFIX}.{k}");
         let d = ctx.derived;
         g.predictor
             .check_floor(PREFIX, s.atmosphere.interface_altitude_km)?;
-        if g.bank_max_deg < g.bank_min_deg {
-            return Err(ScenarioError::range(
-                &f("bank_max_deg"),
-                g.bank_max_deg,
-                &format!("[{}, 180] deg (>= {PREFIX}.bank_min_deg)", g.bank_min_deg),
-            ));
-        }
+        check_bank_limits(PREFIX, g.bank_min_deg, g.bank_max_deg)?;
         let [a, b] = g.switch_bracket_fraction;
         if b <= a {
             return Err(ScenarioError::range(
@@ -215,25 +208,15 @@ impl FnpagParams {
             max_corrector_period_s: g.max_corrector_period_s.max(g.corrector_period_s),
             switch_solve_fraction: g.switch_solve_fraction,
             every_steps: ((g.guidance_period_s / s.sim.step_s).round() as u64).max(1),
-            estimator: EstimatorGains {
-                min_g_load: g.estimation_min_g_load,
-                density_gain: g.density_filter_gain,
-                lift_to_drag_gain: g.lift_to_drag_filter_gain,
-                density_gradient_sigma_per_km: resolve(
-                    g.density_gradient_sigma_per_km,
-                    "density_gradient_sigma_per_km",
-                    d,
-                    0.0,
-                ),
-                density_noise_sigma: resolve(g.density_noise_sigma, "density_noise_sigma", d, 0.05),
-                density_noise_length_km: resolve(
-                    g.density_noise_length_km,
-                    "density_noise_length_km",
-                    d,
-                    500.0,
-                ),
-                planet_radius_km: s.planet.radius_km,
-            },
+            estimator: EstimatorKeys {
+                estimation_min_g_load: g.estimation_min_g_load,
+                density_filter_gain: g.density_filter_gain,
+                lift_to_drag_filter_gain: g.lift_to_drag_filter_gain,
+                density_gradient_sigma_per_km: g.density_gradient_sigma_per_km,
+                density_noise_sigma: g.density_noise_sigma,
+                density_noise_length_km: g.density_noise_length_km,
+            }
+            .gains(d, s.planet.radius_km),
             guidance_min_g_load: g.guidance_min_g_load,
             sigma0_rad: g.sigma0_deg.to_radians(),
             sigma_d_rad: resolve(g.sigma_d_deg, "sigma_d_deg", d, reference::SIGMA_D_DEG)

@@ -20,9 +20,9 @@ pub use corrector::{Corrector, Step};
 pub use lane::{Phase, PredGuidLane};
 pub use params::{thesis, PredGuidParams, RULES};
 
+use super::entry::{LawContext, LawEntry, ReserveSide, ReserveSpec, Tunable};
 use super::law::{GuidanceLaw, LaneGuidance, LaneStart};
 use super::predictor::PredictorSettings;
-use super::registry::{LawContext, LawEntry, ReserveSide, ReserveSpec, Tunable};
 
 /// `energy_management` as tune writes it (1 = cruise, 0 = none).
 fn energy_word(v: f64) -> &'static str {

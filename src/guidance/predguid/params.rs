@@ -1,13 +1,14 @@
 //! PredGuid's constants: the scenario table `[guidance.predguid]` (defaults and sources in
 //! data/guidance/predguid.toml), checked key by key, converted to radians and step counts.
 
+use crate::guidance::common::keys::{check_bank_limits, parse_law_table, EstimatorKeys};
 use crate::guidance::common::EstimatorGains;
 use crate::guidance::derived::{resolve, Auto};
+use crate::guidance::entry::LawContext;
 use crate::guidance::law::lcm;
 use crate::guidance::predictor::{PredictorSettings, PredictorTable};
-use crate::guidance::registry::LawContext;
-use crate::scenario::rules::{check_multiple, check_table, Rule};
-use crate::scenario::{from_table, Scenario, ScenarioError};
+use crate::scenario::rules::{check_multiple, Rule};
+use crate::scenario::{Scenario, ScenarioError};
 use serde::Deserialize;
 
 /// Whether energy management cruises before the phase check (`energy_management`).
@@ -164,6 +165,49 @@ pub struct PredGuidParams {
 
 const PREFIX: &str = "guidance.predguid";
 
+/// The cruise altitude ("auto" from the derivation, else the thesis's), km.
+fn cruise_altitude_km(g: &Table, ctx: &LawContext) -> f64 {
+    resolve(
+        g.cruise_altitude_km,
+        "cruise_altitude_km",
+        ctx.derived,
+        thesis::CRUISE_ALTITUDE_KM,
+    )
+}
+
+/// The checks across keys: floor and cruise below the interface, bank limits ordered,
+/// guidance instants on integration steps and updates on command passes.
+fn check(g: &Table, ctx: &LawContext) -> Result<(), ScenarioError> {
+    let s = ctx.scenario;
+    let f = |k: &str| format!("{PREFIX}.{k}");
+    let interface_km = s.atmosphere.interface_altitude_km;
+    g.predictor.check_floor(PREFIX, interface_km)?;
+    check_bank_limits(PREFIX, g.bank_min_deg, g.bank_max_deg)?;
+    let cruise_km = cruise_altitude_km(g, ctx);
+    if cruise_km >= interface_km {
+        return Err(ScenarioError::range(
+            &f("cruise_altitude_km"),
+            cruise_km,
+            &format!("(0, {interface_km}) km (below atmosphere.interface_altitude_km)"),
+        ));
+    }
+    if ctx.active {
+        check_multiple(
+            &f("command_period_s"),
+            g.command_period_s,
+            s.sim.step_s,
+            "sim.step_s",
+        )?;
+    }
+    for (k, v) in [
+        ("desired_bank_period_s", g.desired_bank_period_s),
+        ("phase_check_period_s", g.phase_check_period_s),
+    ] {
+        check_multiple(&f(k), v, g.command_period_s, &f("command_period_s"))?;
+    }
+    Ok(())
+}
+
 impl PredGuidParams {
     /// From a validated scenario's `[guidance.predguid]`, its "auto" keys at the thesis
     /// vehicle's values (component tests and benches; a run derives them in setup).
@@ -184,18 +228,16 @@ impl PredGuidParams {
 
     /// Parse and check `[guidance.predguid]`.
     pub fn from_table(table: &toml::Table, ctx: &LawContext) -> Result<Self, ScenarioError> {
-        check_table(PREFIX, table, RULES)?;
-        PredictorTable::parse(PREFIX, table)?;
-        let g: Table = from_table(PREFIX, table.clone())?;
+        let g: Table = parse_law_table(PREFIX, table, RULES)?;
+        check(&g, ctx)?;
+        Ok(Self::build(&g, ctx))
+    }
+
+    /// The parameters of a checked table.
+    fn build(g: &Table, ctx: &LawContext) -> Self {
         let s = ctx.scenario;
-        let f = |k: &str| format!("{PREFIX}.{k}");
         let d = ctx.derived;
-        let cruise_altitude_km = resolve(
-            g.cruise_altitude_km,
-            "cruise_altitude_km",
-            d,
-            thesis::CRUISE_ALTITUDE_KM,
-        );
+        let cruise_altitude_km = cruise_altitude_km(g, ctx);
         let cruise = match g.energy_management {
             EnergyManagement::Cruise => true,
             EnergyManagement::None => false,
@@ -209,42 +251,8 @@ impl PredGuidParams {
             d,
             thesis::PHASE_CHECK_BANK_DEG,
         );
-        g.predictor
-            .check_floor(PREFIX, s.atmosphere.interface_altitude_km)?;
-        if g.bank_max_deg < g.bank_min_deg {
-            return Err(ScenarioError::range(
-                &f("bank_max_deg"),
-                g.bank_max_deg,
-                &format!("[{}, 180] deg (>= {PREFIX}.bank_min_deg)", g.bank_min_deg),
-            ));
-        }
-        if cruise_altitude_km >= s.atmosphere.interface_altitude_km {
-            return Err(ScenarioError::range(
-                &f("cruise_altitude_km"),
-                cruise_altitude_km,
-                &format!(
-                    "(0, {}) km (below atmosphere.interface_altitude_km)",
-                    s.atmosphere.interface_altitude_km
-                ),
-            ));
-        }
-        // Guidance instants fall on integration steps, and updates on command passes.
-        if ctx.active {
-            check_multiple(
-                &f("command_period_s"),
-                g.command_period_s,
-                s.sim.step_s,
-                "sim.step_s",
-            )?;
-        }
-        for (k, v) in [
-            ("desired_bank_period_s", g.desired_bank_period_s),
-            ("phase_check_period_s", g.phase_check_period_s),
-        ] {
-            check_multiple(&f(k), v, g.command_period_s, &f("command_period_s"))?;
-        }
         let every = |period: f64, unit: f64| ((period / unit).round() as u64).max(1);
-        Ok(PredGuidParams {
+        PredGuidParams {
             command_period_s: g.command_period_s,
             command_every_steps: every(g.command_period_s, s.sim.step_s),
             desired_every_passes: every(g.desired_bank_period_s, g.command_period_s),
@@ -252,25 +260,15 @@ impl PredGuidParams {
             initial_bank_rad: g.initial_bank_deg.to_radians(),
             bank_min_rad: g.bank_min_deg.to_radians(),
             bank_max_rad: g.bank_max_deg.to_radians(),
-            estimator: EstimatorGains {
-                min_g_load: g.estimation_min_g_load,
-                density_gain: g.density_filter_gain,
-                lift_to_drag_gain: g.lift_to_drag_filter_gain,
-                density_gradient_sigma_per_km: resolve(
-                    g.density_gradient_sigma_per_km,
-                    "density_gradient_sigma_per_km",
-                    d,
-                    0.0,
-                ),
-                density_noise_sigma: resolve(g.density_noise_sigma, "density_noise_sigma", d, 0.05),
-                density_noise_length_km: resolve(
-                    g.density_noise_length_km,
-                    "density_noise_length_km",
-                    d,
-                    500.0,
-                ),
-                planet_radius_km: s.planet.radius_km,
-            },
+            estimator: EstimatorKeys {
+                estimation_min_g_load: g.estimation_min_g_load,
+                density_filter_gain: g.density_filter_gain,
+                lift_to_drag_filter_gain: g.lift_to_drag_filter_gain,
+                density_gradient_sigma_per_km: g.density_gradient_sigma_per_km,
+                density_noise_sigma: g.density_noise_sigma,
+                density_noise_length_km: g.density_noise_length_km,
+            }
+            .gains(d, s.planet.radius_km),
             guidance_min_g_load: g.guidance_min_g_load,
             command_to_exit: resolve(g.command_to_exit, "command_to_exit", d, 0.0) > 0.0,
             cruise,
@@ -318,7 +316,7 @@ impl PredGuidParams {
             target_apoapsis_altitude_km: s.target.apoapsis_altitude_km,
             mu_km3_s2: s.planet.mu_km3_s2,
             radius_km: s.planet.radius_km,
-        })
+        }
     }
 
     /// Integration steps between lane refills, so that every lane of a chunk reaches its
