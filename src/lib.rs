@@ -9,12 +9,13 @@
 pub mod aim;
 pub mod budget;
 pub mod campaign;
+pub mod corridor;
 pub mod data_files;
+pub mod datasets;
 pub mod engine;
 pub mod files;
 pub mod frames;
 pub mod guidance;
-pub mod montecarlo;
 pub mod orbit;
 pub mod output;
 pub mod plots;

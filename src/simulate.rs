@@ -86,7 +86,7 @@ pub fn spread_cases(
         if i == 0 {
             c.entry.flight_path_angle_deg = s.entry.flight_path_angle_deg;
         }
-        crate::scenario::validate(&c)?;
+        crate::setup::validate(&c)?;
         out.push(case_from_scenario(&c, cfg, false));
     }
     Ok(out)

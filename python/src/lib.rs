@@ -5,11 +5,12 @@
 //! `step`, so Python can stop between parts (Ctrl-C). Errors: bad input raises
 //! `ScenarioError` (a ValueError) with the CLI's one-line message and `.field` / `.value`.
 
-use aerocap::campaign::jobs::{cases_columns, corridor as fly_corridor, corridor_columns};
-use aerocap::campaign::{check_tolerance, grid_axes};
-use aerocap::montecarlo::{CampaignError, MemoryCampaign, Shard};
+use aerocap::campaign::{CampaignError, MemoryCampaign, Shard};
+use aerocap::corridor::jobs::{cases_columns, corridor as fly_corridor, corridor_columns};
+use aerocap::corridor::{check_tolerance, grid_axes};
 use aerocap::output::{columns_to_batch, standard_metadata, trajectory_columns, Column};
-use aerocap::scenario::{parse_with_overrides, Scenario, ScenarioError as EngineScenarioError};
+use aerocap::scenario::{Scenario, ScenarioError as EngineScenarioError};
+use aerocap::setup::{parse_with_overrides, SetupError};
 use arrow::pyarrow::{PyArrowType, ToPyArrow};
 use arrow::record_batch::RecordBatch;
 use pyo3::create_exception;
@@ -37,25 +38,20 @@ fn from_scenario(py: Python<'_>, e: &EngineScenarioError) -> PyErr {
     scenario_error(py, e.to_string(), e.field(), e.value())
 }
 
-/// The field an input message names first ("cases = 0: ...", "--speeds: ..."), if any.
-fn leading_field(m: &str) -> String {
-    let head = m.split(':').next().unwrap_or("");
-    let head = head.split(" = ").next().unwrap_or("").trim();
-    if head.is_empty() || head.contains(' ') {
-        String::new()
+/// Input errors (the variants that name a field) become ScenarioError with that field and
+/// value; anything else (I/O, data) a RuntimeError.
+fn from_campaign(py: Python<'_>, e: CampaignError) -> PyErr {
+    if e.is_input() {
+        let field = e.field().unwrap_or_default();
+        scenario_error(py, e.to_string(), &field, e.value().as_deref())
     } else {
-        head.trim_start_matches('-').to_string()
+        PyRuntimeError::new_err(e.to_string())
     }
 }
 
-/// Input errors become ScenarioError (with the field the message names first); anything
-/// else (I/O, data) a RuntimeError.
-fn from_campaign(py: Python<'_>, e: CampaignError) -> PyErr {
-    match &e {
-        CampaignError::Scenario(s) => from_scenario(py, s),
-        CampaignError::Input(m) => scenario_error(py, m.clone(), &leading_field(m), None),
-        _ => PyRuntimeError::new_err(e.to_string()),
-    }
+/// A scenario that cannot be set up (a missing or bad table file, a key) is bad input.
+fn from_setup(py: Python<'_>, e: SetupError) -> PyErr {
+    from_campaign(py, CampaignError::Setup(e))
 }
 
 fn load(py: Python<'_>, toml_text: Option<&str>, sets: &[String]) -> PyResult<Scenario> {
@@ -96,7 +92,7 @@ fn simulate(
     let s = load(py, toml_text, &sets)?;
     let (out, _) = py
         .detach(|| aerocap::simulate::simulate(&s, record))
-        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        .map_err(|e| from_setup(py, e))?;
     let json =
         serde_json::to_string(&out.summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     let traj = match (record, &out.trajectory) {
@@ -122,12 +118,9 @@ fn corridor(
     command_line: &str,
 ) -> PyResult<(PyArrowType<RecordBatch>, PyArrowType<RecordBatch>)> {
     let s = load(py, toml_text, &sets)?;
-    let (v, f) = grid_axes(speeds, fpas).map_err(|m| {
-        let field = leading_field(&m);
-        scenario_error(py, m, &field, None)
-    })?;
+    let (v, f) = grid_axes(speeds, fpas).map_err(|e| from_campaign(py, e))?;
     check_tolerance("theoretical_tol_deg", theoretical_tol_deg)
-        .map_err(|m| scenario_error(py, m, "theoretical_tol_deg", None))?;
+        .map_err(|e| from_campaign(py, e))?;
     let run = py
         .detach(|| {
             fly_corridor(
@@ -259,7 +252,7 @@ fn feasibility(
     theoretical_tol_deg: f64,
     command_line: &str,
 ) -> PyResult<PyArrowType<RecordBatch>> {
-    use aerocap::campaign::feasibility::{self as f, AxesText, FeasibilityAxes};
+    use aerocap::corridor::feasibility::{self as f, AxesText, FeasibilityAxes};
     let s = load(py, toml_text, &sets)?;
     let text = AxesText {
         v_infinity,
@@ -267,12 +260,10 @@ fn feasibility(
         lift_to_drag,
         ballistic_coefficients,
     };
-    let axes = FeasibilityAxes::parse(&s, text, |k| k.to_string()).map_err(|m| {
-        let field = leading_field(&m);
-        scenario_error(py, m, &field, None)
-    })?;
+    let axes =
+        FeasibilityAxes::parse(&s, text, |k| k.to_string()).map_err(|e| from_campaign(py, e))?;
     check_tolerance("theoretical_tol_deg", theoretical_tol_deg)
-        .map_err(|m| scenario_error(py, m, "theoretical_tol_deg", None))?;
+        .map_err(|e| from_campaign(py, e))?;
     let pts = py
         .detach(|| f::feasibility(&s, &axes, fpa_bracket, theoretical_tol_deg))
         .map_err(|e| from_scenario(py, &e))?;

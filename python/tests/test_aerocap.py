@@ -129,6 +129,25 @@ def test_bad_campaign_input_names_the_field():
     assert e.value.field == "shard"
 
 
+def test_missing_table_file_is_a_scenario_error(tmp_path):
+    # A file the scenario names but that is not there is bad input, as in the CLI (exit 2),
+    # with the key and the path.
+    missing = str(tmp_path / "no_such_table.csv")
+    overrides = {"atmosphere.model": "table", "atmosphere.table_file": missing}
+    with pytest.raises(aerocap.ScenarioError) as e:
+        aerocap.simulate(overrides=overrides)
+    assert e.value.field == "atmosphere.table_file"
+    assert e.value.value == missing
+    with pytest.raises(aerocap.ScenarioError) as e:
+        aerocap.montecarlo(10, 1, overrides=overrides)
+    assert e.value.field == "atmosphere.table_file"
+    sets = [f"{k}={aerocap._toml_value(v)}" for k, v in overrides.items()]
+    r = subprocess.run([BIN, "simulate", *sum((["--set", s] for s in sets), [])],
+                       capture_output=True, text=True)
+    assert r.returncode == 2
+    assert str(e.value) in r.stderr
+
+
 def cases_frame():
     import pandas as pd
 

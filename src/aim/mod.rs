@@ -9,9 +9,9 @@
 
 pub mod output;
 
-use crate::campaign::corridor::theoretical;
+use crate::campaign::{CampaignError, McStats, MemoryCampaign, Shard};
+use crate::corridor::bands::theoretical;
 use crate::engine::Outcome;
-use crate::montecarlo::{CampaignError, McStats, MemoryCampaign, Shard};
 use crate::scenario::{DistributionKind, Scenario, ScenarioError};
 use serde::Serialize;
 
@@ -78,7 +78,7 @@ pub enum AimError {
 fn matches(s: &Scenario, fpa: f64) -> Result<bool, AimError> {
     let mut c = s.clone();
     c.entry.flight_path_angle_deg = fpa;
-    crate::scenario::validate(&c)?;
+    crate::setup::validate(&c)?;
     let (out, _) = crate::simulate::simulate(&c, false)?;
     Ok(out.summary.outcome == Outcome::TargetMatch)
 }

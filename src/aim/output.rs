@@ -2,7 +2,7 @@
 //! against the entry angle, both corridors and the recommended aim marked).
 
 use super::AimReport;
-use crate::montecarlo::CampaignError;
+use crate::campaign::CampaignError;
 use crate::plots::{line_plot, Series};
 use crate::scenario::Scenario;
 use std::path::Path;

@@ -10,7 +10,7 @@ pub fn aim(
     out: &std::path::Path,
     report: ReportArgs,
 ) -> CliResult {
-    aerocap::campaign::check_tolerance("--tol-deg", o.tol_deg)?;
+    aerocap::corridor::check_tolerance("--tol-deg", o.tol_deg)?;
     let s = load(sc)?;
     let r = aerocap::aim::aim(&s, &o)?;
     aerocap::aim::output::write(out, &s, &r, &s.guidance.mode)?;
@@ -68,7 +68,7 @@ pub fn sensitivity(
         );
     }
     println!("| factor | alone: target match / delta-V p99 | all but it: target match / delta-V p99 |\n|---|---|---|");
-    let m = |st: &aerocap::montecarlo::McStats| {
+    let m = |st: &aerocap::campaign::McStats| {
         format!(
             "{:.2} % / {} m/s",
             100.0 * st.target_match_rate,

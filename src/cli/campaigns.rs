@@ -2,7 +2,7 @@
 
 use super::args::{CampaignArgs, ReportArgs, ScenarioArgs};
 use super::{command_line, load, print_json, CliResult};
-use aerocap::montecarlo::{self, CampaignReport, HistorySelection, McOptions, Shard, TableOptions};
+use aerocap::campaign::{self, CampaignReport, HistorySelection, McOptions, Shard, TableOptions};
 use std::path::{Path, PathBuf};
 
 fn histories(c: &CampaignArgs) -> Result<HistorySelection, String> {
@@ -114,7 +114,7 @@ pub fn montecarlo(
         stop_after_parts: None,
         label: "montecarlo".into(),
     };
-    let r = montecarlo::run(&s, &opts)?;
+    let r = campaign::run(&s, &opts)?;
     print_campaign("montecarlo", &r, report)
 }
 
@@ -136,12 +136,12 @@ pub fn run_cases(
         progress: report.progress()?,
         command_line: command_line(),
     };
-    let r = montecarlo::run_table(&s, &opts)?;
+    let r = campaign::run_table(&s, &opts)?;
     print_campaign("run", &r, report)
 }
 
 pub fn merge(out: &Path, shards: &[PathBuf], overwrite: bool, report: ReportArgs) -> CliResult {
-    let r = montecarlo::merge(out, shards, &command_line(), overwrite)?;
+    let r = campaign::merge(out, shards, &command_line(), overwrite)?;
     if report.json {
         return print_json(&r);
     }
@@ -183,11 +183,11 @@ pub fn compare(
     opts.progress = report.progress()?;
     opts.command_line = command_line();
     let modes: Vec<String> = modes.split(',').map(|m| m.trim().to_string()).collect();
-    let r = montecarlo::compare(&s, &modes, &opts)?;
+    let r = campaign::compare(&s, &modes, &opts)?;
     if report.json {
         return print_json(&r);
     }
-    print!("{}", montecarlo::table_markdown(&r));
+    print!("{}", campaign::table_markdown(&r));
     println!("wrote {}/compare.md, compare.json, plots", out.display());
     Ok(())
 }

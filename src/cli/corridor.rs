@@ -2,7 +2,7 @@
 
 use super::args::{FeasibilityCmd, ReportArgs, ScenarioArgs};
 use super::{command_line, load, print_json, print_stats, CliResult};
-use aerocap::campaign::jobs::{corridor as run_corridor, write_corridor};
+use aerocap::corridor::jobs::{corridor as run_corridor, write_corridor};
 use std::path::Path;
 
 pub fn corridor(
@@ -14,8 +14,8 @@ pub fn corridor(
     report: ReportArgs,
 ) -> CliResult {
     let s = load(sc)?;
-    let (speeds, fpas) = aerocap::campaign::grid_axes(speeds, fpas)?;
-    aerocap::campaign::check_tolerance("--theoretical-tol-deg", tol_deg)?;
+    let (speeds, fpas) = aerocap::corridor::grid_axes(speeds, fpas)?;
+    aerocap::corridor::check_tolerance("--theoretical-tol-deg", tol_deg)?;
     let progress = report.progress()?;
     let run = run_corridor(&s, &speeds, &fpas, tol_deg, progress)?;
     let title = format!(
@@ -50,7 +50,7 @@ fn bracket(text: &str) -> Result<(f64, f64), String> {
 }
 
 pub fn feasibility(a: &FeasibilityCmd) -> CliResult {
-    use aerocap::campaign::feasibility::{self as f, AxesText, FeasibilityAxes};
+    use aerocap::corridor::feasibility::{self as f, AxesText, FeasibilityAxes};
     let s = load(&a.sc)?;
     let text = AxesText {
         v_infinity: a.v_infinity.as_deref(),
@@ -59,7 +59,7 @@ pub fn feasibility(a: &FeasibilityCmd) -> CliResult {
         ballistic_coefficients: a.ballistic_coefficients.as_deref(),
     };
     let axes = FeasibilityAxes::parse(&s, text, |k| format!("--{}", k.replace('_', "-")))?;
-    aerocap::campaign::check_tolerance("--theoretical-tol-deg", a.theoretical_tol_deg)?;
+    aerocap::corridor::check_tolerance("--theoretical-tol-deg", a.theoretical_tol_deg)?;
     let (out, report) = (&a.out, a.report);
     let t0 = std::time::Instant::now();
     let pts = f::feasibility(&s, &axes, bracket(&a.fpa_bracket)?, a.theoretical_tol_deg)?;

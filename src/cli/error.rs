@@ -1,7 +1,7 @@
 //! The command line's error: the domain error as it came (typed, with its source), so that
 //! `--json` can name its field and value; a usage error of the command line itself as text.
 
-use aerocap::montecarlo::CampaignError;
+use aerocap::campaign::CampaignError;
 use aerocap::scenario::ScenarioError;
 use aerocap::setup::SetupError;
 use aerocap::simulate::SimulateError;
@@ -71,19 +71,29 @@ impl CliError {
         }
     }
 
-    /// The field (dotted scenario key or file) the error is about, when it names one.
+    /// The campaign error inside, when there is one.
+    fn campaign(&self) -> Option<&CampaignError> {
+        match self {
+            CliError::Campaign(e)
+            | CliError::Tune(TuneError::Campaign(e))
+            | CliError::Study(StudyError::Campaign(e)) => Some(e),
+            _ => None,
+        }
+    }
+
+    /// The field (dotted scenario key, flag or file) the error is about, when it names one.
     pub fn field(&self) -> Option<String> {
         if let Some(e) = self.scenario() {
             return Some(e.field().to_string()).filter(|f| !f.is_empty());
         }
-        match (self.setup(), self) {
-            (Some(SetupError::Table { .. }), _) => Some("atmosphere.table_file".into()),
-            (Some(SetupError::Wind { .. }), _) => Some("atmosphere.wind_table_file".into()),
-            (Some(SetupError::NoEnvelope { .. }), _) => {
-                Some("dispersions.density_profile_sigma".into())
-            }
-            (_, CliError::Campaign(CampaignError::Io { path, .. }))
-            | (_, CliError::Study(StudyError::Io { path, .. })) => Some(path.clone()),
+        if let Some(e) = self.setup() {
+            return e.field();
+        }
+        if let Some(e) = self.campaign() {
+            return e.field();
+        }
+        match self {
+            CliError::Study(StudyError::Io { path, .. }) => Some(path.clone()),
             _ => None,
         }
     }
@@ -93,13 +103,10 @@ impl CliError {
         if let Some(e) = self.scenario() {
             return e.value().map(str::to_string);
         }
-        match self.setup() {
-            Some(SetupError::Table { path, .. } | SetupError::Wind { path, .. }) => {
-                Some(path.clone())
-            }
-            Some(SetupError::NoEnvelope { sigma }) => Some(sigma.to_string()),
-            _ => None,
+        if let Some(e) = self.setup() {
+            return e.value();
         }
+        self.campaign().and_then(CampaignError::value)
     }
 
     /// `{"error": message, "field": ..., "value": ...}` (absent keys are null).

@@ -11,7 +11,7 @@ mod study;
 mod tune;
 
 use aerocap::engine::BatchStats;
-use aerocap::scenario::{self, Scenario};
+use aerocap::scenario::Scenario;
 use args::{Cmd, ScenarioArgs};
 
 pub use error::CliError;
@@ -19,7 +19,7 @@ pub use error::CliError;
 pub type CliResult = Result<(), CliError>;
 
 pub fn load(sc: &ScenarioArgs) -> Result<Scenario, CliError> {
-    Ok(scenario::load(sc.scenario.as_deref(), &sc.sets)?)
+    Ok(aerocap::setup::load(sc.scenario.as_deref(), &sc.sets)?)
 }
 
 pub fn command_line() -> String {
@@ -53,7 +53,7 @@ pub fn dispatch(cmd: Cmd) -> CliResult {
         Cmd::Simulate { sc, out, json } => single::simulate(&sc, out.as_deref(), json),
         Cmd::Budget { sc, json } => single::budget(&sc, json),
         Cmd::Datasets => {
-            print!("{}", aerocap::schema::markdown());
+            print!("{}", aerocap::datasets::markdown());
             Ok(())
         }
         Cmd::Throughput {

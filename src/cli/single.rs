@@ -61,10 +61,10 @@ pub fn throughput(
     if cases == 0 {
         return Err("--cases = 0: allowed range 1 or more".into());
     }
-    if cases > aerocap::campaign::MAX_GRID_CASES {
+    if cases > aerocap::corridor::MAX_GRID_CASES {
         return Err(format!(
             "--cases = {cases}: allowed range 1 to {} (the batch is held in memory; use montecarlo for more)",
-            aerocap::campaign::MAX_GRID_CASES
+            aerocap::corridor::MAX_GRID_CASES
         )
         .into());
     }

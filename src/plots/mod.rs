@@ -2,12 +2,10 @@
 //! (data/fonts, free license), so no system fonts are needed.
 
 mod contour;
-mod corridor_map;
 mod lines;
 mod tornado;
 
 pub use contour::{contour_chart, levels, segments, ChartText, Grid};
-pub use corridor_map::corridor_map;
 pub use lines::{line_plot, scatter_plot, Series};
 pub use tornado::{tornado, TornadoRow};
 // PlotError and PlotResult are defined below.

@@ -35,9 +35,9 @@ fn parse_table(text: &str) -> Result<toml::Table, ScenarioError> {
 fn defaults() -> Result<toml::Table, ScenarioError> {
     let mut base = parse_table(DEFAULT_SCENARIO_TOML)?;
     if let Some(toml::Value::Table(g)) = base.get_mut("guidance") {
-        for law in crate::guidance::registry::LAWS {
-            let t = parse_table(law.defaults_toml)?;
-            g.insert(law.name.to_string(), toml::Value::Table(t));
+        for (name, text) in crate::data_files::LAW_DEFAULTS {
+            let t = parse_table(text)?;
+            g.insert(name.to_string(), toml::Value::Table(t));
         }
     }
     Ok(base)

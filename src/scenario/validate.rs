@@ -295,47 +295,45 @@ fn bank_schedule(s: &Scenario) -> Result<(), ScenarioError> {
 /// `guidance.mode` names an open-loop program or a registered law.
 fn validate_guidance_mode(s: &Scenario) -> Result<(), ScenarioError> {
     let g = &s.guidance;
-    if g.is_closed_loop() && crate::guidance::registry::find(&g.mode).is_none() {
+    let known = |m: &str| crate::data_files::LAW_DEFAULTS.iter().any(|(n, _)| *n == m);
+    if g.is_closed_loop() && !known(&g.mode) {
         return Err(ScenarioError::range(
             "guidance.mode",
             format!("\"{}\"", g.mode),
             &format!(
                 "one of constant-bank, bank-schedule, {}",
-                crate::guidance::registry::names()
+                crate::data_files::law_names()
             ),
         ));
     }
     Ok(())
 }
-/// Every extra key of `[guidance]` is a registered law's table, and every law table is
-/// checked in full (whichever mode the scenario flies).
+
+/// Every extra key of `[guidance]` is a law's table (its keys are checked by the law:
+/// `crate::setup::validate`).
 fn validate_law_tables(s: &Scenario) -> Result<(), ScenarioError> {
-    use crate::guidance::registry::{self, LawContext};
+    use crate::data_files::{law_names, LAW_DEFAULTS};
     for (name, value) in &s.guidance.laws {
         let field = format!("guidance.{name}");
-        let Some(law) = registry::find(name) else {
+        if !LAW_DEFAULTS.iter().any(|(n, _)| n == name) {
             // A key that moved into a law table gets a pointer to its new home.
-            let home = registry::LAWS.iter().find(|l| {
-                l.defaults_toml
-                    .parse::<toml::Table>()
+            let home = LAW_DEFAULTS.iter().find(|(_, text)| {
+                text.parse::<toml::Table>()
                     .is_ok_and(|t| t.contains_key(name))
             });
+            let keys = format!(
+                "mode, constant_bank_deg, bank_schedule_time_s, bank_schedule_deg, {}",
+                law_names()
+            );
             let allowed = match home {
-                Some(l) => format!(
-                    "mode, constant_bank_deg, bank_schedule_time_s, bank_schedule_deg, {}; {} constants live in [guidance.{}], e.g. guidance.{}.{name}",
-                    registry::names(),
-                    l.name,
-                    l.name,
-                    l.name
+                Some((law, _)) => format!(
+                    "{keys}; {law} constants live in [guidance.{law}], e.g. guidance.{law}.{name}"
                 ),
-                None => format!(
-                    "mode, constant_bank_deg, bank_schedule_time_s, bank_schedule_deg, {}",
-                    registry::names()
-                ),
+                None => keys,
             };
             return Err(ScenarioError::UnknownKey { field, allowed });
-        };
-        let Some(table) = value.as_table() else {
+        }
+        if !value.is_table() {
             return Err(ScenarioError::Type {
                 field,
                 message: format!(
@@ -343,14 +341,7 @@ fn validate_law_tables(s: &Scenario) -> Result<(), ScenarioError> {
                     value.type_str()
                 ),
             });
-        };
-        let ctx = LawContext {
-            scenario: s,
-            atmosphere: None,
-            active: s.guidance.mode == *name,
-            derived: None,
-        };
-        (law.build)(table, &ctx)?;
+        }
     }
     Ok(())
 }

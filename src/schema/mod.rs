@@ -1,21 +1,17 @@
 //! Every dataset's columns, defined once: name, unit, meaning and how the value is read from
 //! the record it describes. The writers build their columns from these tables, the statistics
-//! read columns by these names, and `docs/datasets.md` is generated from them (`aerocap
-//! datasets`; a test keeps the committed file equal to the output).
+//! read columns by these names, and `docs/datasets.md` is generated from them and the campaign and
+//! corridor tables that use these types (`crate::datasets`, `aerocap datasets`; a test keeps
+//! the committed file equal to the output).
 
-mod corridor;
-mod docs;
-mod montecarlo;
+mod column;
 mod summary;
 mod trajectory;
 
-pub use corridor::{CorridorRow, GridCase, CORRIDOR, GRID_POINT};
-pub use docs::markdown;
-pub use montecarlo::{CaseRef, DRAWS};
 pub use summary::{NullRule, DIAGNOSTIC_COLUMNS, NULL_RULES, ORBIT_COLUMNS, SUMMARY};
 pub use trajectory::TRAJECTORY;
 
-use crate::output::Column;
+pub use column::Column;
 
 /// How a column's value is read from a record of type `T`, and so its Arrow type.
 pub enum Get<T> {
@@ -124,6 +120,11 @@ pub fn name<T>(fields: &[Field<T>], wanted: &str) -> &'static str {
         .find(|f| f.name == wanted)
         .map(|f| f.name)
         .unwrap_or("undefined-column")
+}
+
+/// The summary columns of `s` (`SUMMARY`): every per-case dataset's columns after its inputs.
+pub fn summary_columns(s: &[&crate::engine::Summary]) -> Vec<Column> {
+    columns_of_refs(SUMMARY, s)
 }
 
 /// `case_id`: the first column of every per-case dataset.

@@ -9,7 +9,7 @@
 pub mod output;
 pub mod rank;
 
-use crate::montecarlo::{CampaignError, McStats, MemoryCampaign, Shard};
+use crate::campaign::{CampaignError, McStats, MemoryCampaign, Shard};
 use crate::scenario::{DispersionsCfg, DistributionKind, Scenario};
 use arrow::array::{Array, BooleanArray, Float64Array, StringArray};
 use arrow::record_batch::RecordBatch;

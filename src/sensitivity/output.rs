@@ -1,7 +1,7 @@
 //! `aerocap sensitivity`'s files: `sensitivity.json` and the delta-V p99 tornado chart.
 
 use super::SensitivityReport;
-use crate::montecarlo::CampaignError;
+use crate::campaign::CampaignError;
 use crate::plots::{tornado, TornadoRow};
 use crate::scenario::Scenario;
 use std::path::Path;
@@ -10,7 +10,7 @@ pub fn write(dir: &Path, s: &Scenario, r: &SensitivityReport) -> Result<(), Camp
     std::fs::create_dir_all(dir).map_err(|e| CampaignError::io(dir, e))?;
     let json = serde_json::to_string_pretty(r).map_err(|e| CampaignError::Data(e.to_string()))?;
     crate::output::write_text_atomic(&dir.join("sensitivity.json"), &(json + "\n"))?;
-    let p99 = |st: &crate::montecarlo::McStats| st.dv_total_m_s.p99.unwrap_or(f64::NAN);
+    let p99 = |st: &crate::campaign::McStats| st.dv_total_m_s.p99.unwrap_or(f64::NAN);
     let rows: Vec<TornadoRow> = r
         .one_at_a_time
         .iter()

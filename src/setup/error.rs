@@ -18,3 +18,31 @@ pub enum SetupError {
     #[error("dispersions.density_profile_sigma = {sigma} needs an atmosphere table with the density_low_kg_m3 and density_high_kg_m3 envelope columns (the selected atmosphere has none; set it to 0)")]
     NoEnvelope { sigma: f64 },
 }
+
+impl SetupError {
+    /// The scenario key the error is about, when it names one.
+    pub fn field(&self) -> Option<String> {
+        match self {
+            SetupError::Table { .. } => Some("atmosphere.table_file".into()),
+            SetupError::Wind { .. } => Some("atmosphere.wind_table_file".into()),
+            SetupError::NoEnvelope { .. } => Some("dispersions.density_profile_sigma".into()),
+            SetupError::Guidance(e) => Some(e.field().to_string()).filter(|f| !f.is_empty()),
+            _ => None,
+        }
+    }
+
+    /// The value the error is about, when it has one.
+    pub fn value(&self) -> Option<String> {
+        match self {
+            SetupError::Table { path, .. } | SetupError::Wind { path, .. } => Some(path.clone()),
+            SetupError::NoEnvelope { sigma } => Some(sigma.to_string()),
+            SetupError::Guidance(e) => e.value().map(str::to_string),
+            _ => None,
+        }
+    }
+
+    /// Whether the scenario is at fault (a table file, a key), not the shipped data.
+    pub fn is_input(&self) -> bool {
+        !matches!(self, SetupError::CosparData(_))
+    }
+}

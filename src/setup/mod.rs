@@ -1,4 +1,5 @@
-//! Setup: turn a validated scenario into what the engine runs. The atmosphere and wind tables
+//! Setup: load a scenario checked in full ([`load`]: the law tables by their laws), and turn
+//! it into what the engine runs. The atmosphere and wind tables
 //! from the catalog ([`catalog`]), the planet, heating, limits and actuator, the per-case
 //! specs ([`case`]), and the closed-loop law built from the registry with its "auto" keys
 //! derived for this vehicle, planet, entry and target ([`derive`]: the laws' similarity rules,
@@ -10,10 +11,12 @@ pub mod catalog;
 pub mod coast;
 mod derive;
 mod error;
+mod load;
 pub mod reserve;
 
 pub use case::{bank_program, case_from_entry, case_from_scenario};
 pub use error::SetupError;
+pub use load::{check_law_tables, load, parse_with_overrides, scenario_from_table, validate};
 
 use crate::engine::{RunConfig, TargetPlane};
 use crate::scenario::{AtmosphereKind, HeatingKind, Scenario};

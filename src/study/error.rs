@@ -9,7 +9,7 @@ pub enum StudyError {
     #[error(transparent)]
     Plot(#[from] crate::plots::PlotError),
     #[error(transparent)]
-    Campaign(#[from] crate::montecarlo::CampaignError),
+    Campaign(#[from] crate::campaign::CampaignError),
     #[error("{0}")]
     Data(String),
     #[error("{path}: {message}")]

@@ -5,7 +5,7 @@
 use super::error::StudyError;
 use super::text::{describe_scenario, Describe};
 use crate::budget;
-use crate::campaign::jobs::{corridor, write_corridor, CorridorRun};
+use crate::corridor::jobs::{corridor, write_corridor, CorridorRun};
 use crate::engine::{Outcome, Summary, Trajectory, TrajectoryRow};
 use crate::output::{standard_metadata, write_trajectory, ProgressMode};
 use crate::plots::{line_plot, Series};
@@ -40,7 +40,7 @@ fn with(s: &Scenario, sets: &[String]) -> Result<Scenario, StudyError> {
         apply_override(&mut t, a)?;
     }
     let text = toml::to_string(&t).map_err(|e| StudyError::Scenario(e.to_string()))?;
-    Ok(crate::scenario::parse_with_overrides(Some(&text), &[])?)
+    Ok(crate::setup::parse_with_overrides(Some(&text), &[])?)
 }
 
 fn config_name(ld: f64, beta: f64) -> String {
@@ -207,13 +207,13 @@ fn configurations(
     base: &Scenario,
     rep: &mut Report,
 ) -> Result<Vec<(f64, f64, CorridorRun)>, StudyError> {
-    let speeds = crate::campaign::Range {
+    let speeds = crate::corridor::Range {
         start: SPEEDS.0,
         stop: SPEEDS.1,
         step: SPEEDS.2,
     }
     .values();
-    let fpas = crate::campaign::Range {
+    let fpas = crate::corridor::Range {
         start: FPAS.0,
         stop: FPAS.1,
         step: FPAS.2,

@@ -9,8 +9,8 @@
 
 pub mod output;
 
+use crate::campaign::{McStats, MemoryCampaign, Shard};
 use crate::guidance::registry::{self, Tunable};
-use crate::montecarlo::{McStats, MemoryCampaign, Shard};
 use crate::scenario::{apply_override, Scenario, ScenarioError};
 use std::collections::BTreeMap;
 
@@ -26,7 +26,7 @@ pub enum TuneError {
     #[error("{0}")]
     Scenario(#[from] ScenarioError),
     #[error("{0}")]
-    Campaign(#[from] crate::montecarlo::CampaignError),
+    Campaign(#[from] crate::campaign::CampaignError),
     #[error("guidance.mode = \"{mode}\": tune needs a closed-loop law ({laws})")]
     OpenLoop { mode: String, laws: String },
     #[error("--cases = {0}: allowed range 1 or more")]
@@ -80,7 +80,7 @@ fn with_values(
         apply_override(&mut t, &format!("guidance.{law}.{k}={text}"))?;
     }
     let out: Scenario = crate::scenario::from_table("", t)?;
-    crate::scenario::validate(&out)?;
+    crate::setup::validate(&out)?;
     Ok(out)
 }
 

@@ -8,7 +8,7 @@ use aerocap::engine::Outcome;
 
 #[test]
 fn validation_aim_finds_the_guided_corridor_and_the_best_aim() {
-    let s = aerocap::scenario::parse_with_overrides(
+    let s = aerocap::setup::parse_with_overrides(
         Some(include_str!("../../data/scenarios/mars_capsule.toml")),
         &[],
     )
@@ -59,11 +59,11 @@ fn validation_aim_finds_the_guided_corridor_and_the_best_aim() {
     // A candidate's rate is its Monte Carlo's: the recommended aim flown again.
     let mut at = s.clone();
     at.entry.flight_path_angle_deg = r.recommended_fpa_deg;
-    let mut mc = aerocap::montecarlo::MemoryCampaign::montecarlo(
+    let mut mc = aerocap::campaign::MemoryCampaign::montecarlo(
         &at,
         100,
         3,
-        aerocap::montecarlo::Shard::WHOLE,
+        aerocap::campaign::Shard::WHOLE,
         4096,
         "t",
     )
@@ -77,11 +77,11 @@ fn validation_aim_finds_the_guided_corridor_and_the_best_aim() {
     for d in [-0.3, 0.3] {
         let mut c = s.clone();
         c.entry.flight_path_angle_deg = r.recommended_fpa_deg + d;
-        let mut mc = aerocap::montecarlo::MemoryCampaign::montecarlo(
+        let mut mc = aerocap::campaign::MemoryCampaign::montecarlo(
             &c,
             100,
             3,
-            aerocap::montecarlo::Shard::WHOLE,
+            aerocap::campaign::Shard::WHOLE,
             4096,
             "t",
         )

@@ -2,7 +2,7 @@
 //! the corridor maps' shape.
 
 use crate::common::*;
-use aerocap::montecarlo::{self, draw_case, HistorySelection, McOptions, Shard};
+use aerocap::campaign::{self, draw_case, HistorySelection, McOptions, Shard};
 use std::path::Path;
 
 fn opts(out: &Path, cases: u64, shard: Shard) -> McOptions {
@@ -20,7 +20,7 @@ fn validation_montecarlo_shards_resume_threads_compose() {
     let s = scenario(&[]);
     let n = 120;
     let whole = tmpdir("mc-whole");
-    let r = montecarlo::run(&s, &opts(&whole, n, Shard { index: 0, count: 1 })).unwrap();
+    let r = campaign::run(&s, &opts(&whole, n, Shard { index: 0, count: 1 })).unwrap();
     assert!(r.complete && r.cases_run == n);
     let reference = rows(&whole.join("cases.parquet"));
     assert_eq!(reference.len(), n as usize);
@@ -33,7 +33,7 @@ fn validation_montecarlo_shards_resume_threads_compose() {
     let mut union = vec![];
     for k in 0..3 {
         let d = tmpdir(&format!("mc-shard{k}"));
-        montecarlo::run(&s, &opts(&d, n, Shard { index: k, count: 3 })).unwrap();
+        campaign::run(&s, &opts(&d, n, Shard { index: k, count: 3 })).unwrap();
         let part = rows(&d.join("cases.parquet"));
         assert!(part.iter().all(|(id, _)| id % 3 == k));
         union.extend(part);
@@ -49,11 +49,11 @@ fn validation_montecarlo_shards_resume_threads_compose() {
     let d = tmpdir("mc-resume");
     let mut o = opts(&d, n, Shard { index: 0, count: 1 });
     o.stop_after_parts = Some(2);
-    let first = montecarlo::run(&s, &o).unwrap();
+    let first = campaign::run(&s, &o).unwrap();
     assert!(!first.complete && !d.join("cases.parquet").exists());
     o.stop_after_parts = None;
     o.resume = true;
-    let second = montecarlo::run(&s, &o).unwrap();
+    let second = campaign::run(&s, &o).unwrap();
     assert_eq!(second.cases_resumed, 74, "2 parts of 37 reused");
     assert_eq!(second.cases_run, n - 74);
     assert!(
@@ -65,7 +65,7 @@ fn validation_montecarlo_shards_resume_threads_compose() {
     // One thread instead of all.
     let d = tmpdir("mc-1thread");
     let one = scenario(&["sim.threads=1"]);
-    montecarlo::run(&one, &opts(&d, n, Shard { index: 0, count: 1 })).unwrap();
+    campaign::run(&one, &opts(&d, n, Shard { index: 0, count: 1 })).unwrap();
     let a: Vec<String> = rows(&d.join("cases.parquet"))
         .into_iter()
         .map(|r| r.1)
@@ -188,7 +188,7 @@ fn validation_corridor_maps_have_the_thesis_shape() {
             &format!("vehicle.lift_to_drag={ld}"),
             &format!("vehicle.ballistic_coefficient_kg_m2={beta}"),
         ]);
-        let r = aerocap::campaign::jobs::corridor(
+        let r = aerocap::corridor::jobs::corridor(
             &s,
             &speeds,
             &fpas,
@@ -266,8 +266,8 @@ fn invariance_dispersion_draws_per_parameter_streams() {
 /// order statistics, which the sketch's rounding to a rank may cross).
 #[test]
 fn validation_quantile_sketch_within_its_error_bound() {
-    use aerocap::montecarlo::{percentile, stats::SKETCH_RELATIVE_ERROR, Quantiles};
-    let n = 3 * aerocap::montecarlo::stats::EXACT_LIMIT;
+    use aerocap::campaign::{percentile, stats::SKETCH_RELATIVE_ERROR, Quantiles};
+    let n = 3 * aerocap::campaign::stats::EXACT_LIMIT;
     let mut rng = aerocap::rng::CaseRng::new(7, 0, 0);
     // A delta-V-like positive quantity and an apoapsis-error-like one crossing zero.
     type Draw = Box<dyn FnMut(&mut aerocap::rng::CaseRng) -> f64>;
@@ -335,7 +335,7 @@ fn regression_dataset_columns_are_the_schema() {
     let doc =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/datasets.md")).unwrap();
     assert!(
-        doc == aerocap::schema::markdown(),
+        doc == aerocap::datasets::markdown(),
         "docs/datasets.md is stale: run `cargo run -- datasets > docs/datasets.md`"
     );
     let names = |path: &Path| -> Vec<String> {
@@ -349,9 +349,12 @@ fn regression_dataset_columns_are_the_schema() {
     };
     let def = |fields: &[&str]| fields.iter().map(|s| s.to_string()).collect::<Vec<_>>();
     let summary: Vec<&str> = aerocap::schema::SUMMARY.iter().map(|f| f.name).collect();
-    let draws: Vec<&str> = aerocap::schema::DRAWS.iter().map(|f| f.name).collect();
+    let draws: Vec<&str> = aerocap::campaign::columns::DRAWS
+        .iter()
+        .map(|f| f.name)
+        .collect();
     let d = tmpdir("schema-mc");
-    montecarlo::run(&scenario(&[]), &opts(&d, 10, Shard { index: 0, count: 1 })).unwrap();
+    campaign::run(&scenario(&[]), &opts(&d, 10, Shard { index: 0, count: 1 })).unwrap();
     assert_eq!(
         names(&d.join("cases.parquet")),
         def(&[draws.clone(), summary.clone()].concat())
@@ -364,7 +367,7 @@ fn regression_dataset_columns_are_the_schema() {
     let traj: Vec<&str> = aerocap::schema::TRAJECTORY.iter().map(|f| f.name).collect();
     assert_eq!(names(&p), def(&traj));
     // Every column the statistics read is a defined one.
-    for c in aerocap::montecarlo::publish::READ_COLUMNS {
+    for c in aerocap::campaign::publish::READ_COLUMNS {
         assert!(
             summary.contains(&c) || draws.contains(&c),
             "{c} is read but not defined"
@@ -393,12 +396,12 @@ fn regression_resume_and_merge_refuse_a_changed_input_file() {
     let run_dir = d.join("run");
     let mut o = opts(&run_dir, 120, Shard::WHOLE);
     o.stop_after_parts = Some(2);
-    let first = montecarlo::run(&s, &o).unwrap();
+    let first = campaign::run(&s, &o).unwrap();
     assert!(!first.complete);
     write_wind(20.0);
     o.stop_after_parts = None;
     o.resume = true;
-    let e = montecarlo::run(&s, &o).unwrap_err().to_string();
+    let e = campaign::run(&s, &o).unwrap_err().to_string();
     assert!(
         e.contains("atmosphere.wind_table_file") && e.matches("sha256").count() == 2,
         "{e}"
@@ -407,11 +410,11 @@ fn regression_resume_and_merge_refuse_a_changed_input_file() {
     let shard = |k: u64, east: f64| {
         write_wind(east);
         let sd = d.join(format!("shard{k}"));
-        montecarlo::run(&s, &opts(&sd, 40, Shard { index: k, count: 2 })).unwrap();
+        campaign::run(&s, &opts(&sd, 40, Shard { index: k, count: 2 })).unwrap();
         sd
     };
     let (a, b) = (shard(0, 10.0), shard(1, 20.0));
-    let e = montecarlo::merge(&d.join("merged"), &[a, b], "test", false)
+    let e = campaign::merge(&d.join("merged"), &[a, b], "test", false)
         .unwrap_err()
         .to_string();
     assert!(e.contains("atmosphere.wind_table_file"), "{e}");

@@ -117,7 +117,7 @@ fn validation_cli_trajectory_parquet() {
         .and_then(|k| k.value.clone())
         .unwrap();
     // The embedded scenario round-trips through the file's metadata.
-    let back = aerocap::scenario::parse_with_overrides(Some(&toml), &[]).unwrap();
+    let back = aerocap::setup::parse_with_overrides(Some(&toml), &[]).unwrap();
     assert_eq!(back, aerocap::scenario::Scenario::default_thesis());
     let _ = std::fs::remove_dir_all(&dir);
 }

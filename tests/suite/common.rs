@@ -1,6 +1,7 @@
 #![allow(dead_code)]
 use aerocap::engine::{CaseOutput, RunConfig};
-use aerocap::scenario::{parse_with_overrides, Scenario};
+use aerocap::scenario::Scenario;
+use aerocap::setup::parse_with_overrides;
 use arrow::record_batch::RecordBatch;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use std::path::{Path, PathBuf};

@@ -4,8 +4,8 @@
 //! (the default case cut at 400 s was a "target match" at 57 km altitude).
 
 use crate::common::*;
+use aerocap::campaign::{MemoryCampaign, Shard};
 use aerocap::engine::{LaneStatus, Outcome};
-use aerocap::montecarlo::{MemoryCampaign, Shard};
 
 #[test]
 fn regression_time_limit_inside_the_atmosphere_is_not_a_capture() {

@@ -4,7 +4,7 @@
 //! vis-viva, and the command's files.
 
 use crate::common::*;
-use aerocap::campaign::feasibility::{feasibility, FeasibilityAxes, Speeds};
+use aerocap::corridor::feasibility::{feasibility, FeasibilityAxes, Speeds};
 
 #[test]
 fn validation_feasibility_edges_bracket_the_target() {
@@ -133,7 +133,7 @@ fn validation_feasibility_rows_are_the_corridor_and_widen_with_lift() {
     let pts = feasibility(&s, &axes, (-40.0, -5.0), 1e-3).unwrap();
     for (p, &ld) in pts.iter().zip(&lds) {
         let one = scenario(&[&format!("vehicle.lift_to_drag={ld}")]);
-        let c = aerocap::campaign::corridor::theoretical(&one, &[6.0], -40.0, -5.0, 1e-3)
+        let c = aerocap::corridor::bands::theoretical(&one, &[6.0], -40.0, -5.0, 1e-3)
             .unwrap()
             .remove(0);
         assert_eq!(p.corridor, c, "L/D {ld}");

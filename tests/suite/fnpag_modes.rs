@@ -9,7 +9,7 @@
 
 use crate::common::*;
 use aerocap::engine::{Outcome, Summary};
-use aerocap::scenario::parse_with_overrides;
+use aerocap::setup::parse_with_overrides;
 
 const CAPSULE: &str = include_str!("../../data/scenarios/mars_capsule.toml");
 const MID_LD: &str = include_str!("../../data/scenarios/mars_mid_ld.toml");

@@ -1,6 +1,7 @@
 //! Bad input: every case is rejected with the field, its value and the allowed range.
 
-use aerocap::scenario::{parse_with_overrides, ScenarioError};
+use aerocap::scenario::ScenarioError;
+use aerocap::setup::parse_with_overrides;
 
 fn err(user: Option<&str>, sets: &[&str]) -> ScenarioError {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -262,7 +263,7 @@ fn validation_nan_is_rejected_in_every_float_key_whatever_the_mode() {
     let mut keys = vec![];
     floats("", &t, &mut keys);
     for (field, value) in &keys {
-        let e = aerocap::scenario::parse_with_overrides(None, &[format!("{field}={value}")])
+        let e = aerocap::setup::parse_with_overrides(None, &[format!("{field}={value}")])
             .expect_err(field)
             .to_string();
         assert!(e.contains(field.as_str()), "{field}: {e}");

@@ -62,7 +62,7 @@ fn varied_cases(base: &Scenario, cfg: &RunConfig, n: usize) -> Vec<CaseSpec> {
             } else {
                 s.guidance.constant_bank_deg = -180.0 + 360.0 * f(0.8660);
             }
-            aerocap::scenario::validate(&s).expect("valid varied case");
+            aerocap::setup::validate(&s).expect("valid varied case");
             let mut c = case_from_scenario(&s, cfg, i % 97 == 0);
             c.record = i % 97 == 0;
             c

@@ -15,10 +15,11 @@
 //! (`validation_missions_full`) and prints the table of docs/guidance.md; CI flies a fixed
 //! subset (`validation_missions_subset`).
 
-use aerocap::campaign::corridor::theoretical;
+use aerocap::campaign::{MemoryCampaign, Shard};
+use aerocap::corridor::bands::theoretical;
 use aerocap::engine::{run_batch, Outcome};
-use aerocap::montecarlo::{MemoryCampaign, Shard};
-use aerocap::scenario::{parse_with_overrides, Scenario};
+use aerocap::scenario::Scenario;
+use aerocap::setup::parse_with_overrides;
 use aerocap::simulate::case_from_scenario;
 
 const MARS: &str = "[entry]\nframe = \"inertial\"\n";

@@ -3,9 +3,9 @@
 //! `[dispersions]`, and their effect shows in the Monte Carlo.
 
 use crate::common::*;
-use aerocap::montecarlo::{MemoryCampaign, Shard};
+use aerocap::campaign::{MemoryCampaign, Shard};
 
-fn campaign(sets: &[&str]) -> aerocap::montecarlo::McStats {
+fn campaign(sets: &[&str]) -> aerocap::campaign::McStats {
     let mut all = vec![
         // Only the navigation is dispersed: the effect is theirs alone.
         "dispersions.entry_speed_distribution=none",

@@ -4,7 +4,7 @@
 use crate::common::*;
 use aerocap::engine::Outcome;
 use aerocap::kernels::DensityModel;
-use aerocap::scenario::parse_with_overrides;
+use aerocap::setup::parse_with_overrides;
 
 const VENUS: &str = include_str!("../../data/scenarios/venus_reference.toml");
 const EARTH: &str = include_str!("../../data/scenarios/earth_reference.toml");
@@ -235,7 +235,7 @@ fn validation_profile_weights_are_normal_within_the_envelope() {
     let cfg = config(&s);
     let w: Vec<f64> = (0..4000)
         .map(|i| {
-            aerocap::montecarlo::draw_case(&s, &cfg, 7, i, false)
+            aerocap::campaign::draw_case(&s, &cfg, 7, i, false)
                 .1
                 .density_profile_weight
         })
@@ -268,7 +268,7 @@ fn cli_profile_dispersion_without_an_envelope_is_rejected() {
 /// bisection checked by flying both sides of each edge (0.01 deg away).
 fn corridor_case(text: &str, speed: f64, bracket: (f64, f64), pinned: (f64, f64)) {
     let s = parse_with_overrides(Some(text), &[]).unwrap();
-    let c = aerocap::campaign::corridor::theoretical(&s, &[speed], bracket.0, bracket.1, 1e-4)
+    let c = aerocap::corridor::bands::theoretical(&s, &[speed], bracket.0, bracket.1, 1e-4)
         .unwrap()
         .remove(0);
     let (up, down) = (c.fpa_undershoot_deg.unwrap(), c.fpa_overshoot_deg.unwrap());

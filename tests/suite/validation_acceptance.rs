@@ -6,9 +6,10 @@
 //! between two matches). The default case matches at 10, 15 and 20 deg/s with both laws.
 
 use crate::common::*;
-use aerocap::campaign::corridor::theoretical;
+use aerocap::corridor::bands::theoretical;
 use aerocap::engine::{run_batch, Outcome};
-use aerocap::scenario::{parse_with_overrides, Scenario};
+use aerocap::scenario::Scenario;
+use aerocap::setup::parse_with_overrides;
 use aerocap::simulate::case_from_scenario;
 
 const CAPSULE: &str = include_str!("../../data/scenarios/mars_capsule.toml");

@@ -10,7 +10,8 @@
 
 use crate::common::*;
 use aerocap::frames::entry_state;
-use aerocap::scenario::{parse_with_overrides, ScenarioError};
+use aerocap::scenario::ScenarioError;
+use aerocap::setup::parse_with_overrides;
 
 fn energy_check(sets: &[&str], v_inf: f64) {
     let v = format!("entry.v_infinity_km_s={v_inf}");

@@ -3,7 +3,7 @@
 //! upper = B^-1(1 - a; k + 1, n - k)) to 1e-9, the closed forms at the ends (k = n:
 //! lower = a^(1/n); k = 0: upper = 1 - a^(1/n)), and the cases needed for 99.73 % at 90 %.
 
-use aerocap::montecarlo::confidence::{RateBounds, Requirement};
+use aerocap::campaign::confidence::{RateBounds, Requirement};
 
 #[test]
 fn validation_clopper_pearson_matches_scipy() {

@@ -5,8 +5,8 @@
 //! (`validation_dispersed_all`, `cargo test -- --ignored`; its table is in docs/guidance.md).
 //! CI flies 1,000 cases of the combinations that are cheap enough, with the same bound.
 
-use aerocap::montecarlo::{McStats, MemoryCampaign, Shard};
-use aerocap::scenario::parse_with_overrides;
+use aerocap::campaign::{McStats, MemoryCampaign, Shard};
+use aerocap::setup::parse_with_overrides;
 
 /// The vehicle scenarios: (name, file text; None = the embedded default).
 const SCENARIOS: [(&str, Option<&str>); 8] = [

@@ -45,7 +45,7 @@ impl Corridor<'_> {
         let text = self
             .file
             .map(|f| std::fs::read_to_string(f).expect("scenario file"));
-        aerocap::scenario::parse_with_overrides(text.as_deref(), &self.sets)
+        aerocap::setup::parse_with_overrides(text.as_deref(), &self.sets)
             .unwrap_or_else(|e| panic!("test scenario rejected: {e}"))
     }
 }

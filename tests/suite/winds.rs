@@ -3,7 +3,7 @@
 
 use crate::common::*;
 use aerocap::engine::Outcome;
-use aerocap::scenario::parse_with_overrides;
+use aerocap::setup::parse_with_overrides;
 
 /// A wind table file: rows of (altitude km, east m/s, north m/s).
 fn wind_file(name: &str, rows: &[(f64, f64, f64)]) -> String {
@@ -112,7 +112,7 @@ fn validation_wind_scale_draws_are_normal_factors() {
     let cfg = config(&s);
     let draws: Vec<(f64, f64)> = (0..4000)
         .map(|i| {
-            let (spec, d) = aerocap::montecarlo::draw_case(&s, &cfg, 11, i, false);
+            let (spec, d) = aerocap::campaign::draw_case(&s, &cfg, 11, i, false);
             (spec.wind_scale, d.wind_scale_factor)
         })
         .collect();

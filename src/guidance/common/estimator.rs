@@ -11,9 +11,9 @@
 //! gradient uncertainty as the prior on b: posterior mean b = (n cov / s^2) / (n var / s^2 +
 //! 1 / sigma_b^2)), and the predictions fly the factor measured now times exp(b (h - h_now)).
 
-use aerocap_kernels::G0_M_S2;
 use crate::guidance::law::Nav;
 use crate::guidance::predictor::VehicleModel;
+use aerocap_kernels::G0_M_S2;
 use glam::DVec3;
 
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,7 +1,9 @@
 //! `start:stop:step` ranges and speed x flight-path-angle grids.
 
+use crate::campaign::CampaignError;
 use crate::engine::{CaseSpec, RunConfig};
-use crate::scenario::{validate, Scenario, ScenarioError};
+use crate::scenario::{Scenario, ScenarioError};
+use crate::setup::validate;
 use crate::simulate::case_from_scenario;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -32,33 +34,42 @@ impl Range {
 }
 
 /// Both axes of a speed x angle grid, sizes checked before anything is allocated.
-pub fn grid_axes(speeds: &str, fpas: &str) -> Result<(Vec<f64>, Vec<f64>), String> {
+pub fn grid_axes(speeds: &str, fpas: &str) -> Result<(Vec<f64>, Vec<f64>), CampaignError> {
     let (a, b) = (
         parse_range("--speeds", speeds)?,
         parse_range("--fpas", fpas)?,
     );
     let n = a.count() * b.count();
     if n > MAX_GRID_CASES as f64 {
-        return Err(format!(
+        return Err(CampaignError::input("speeds", format!(
             "--speeds {speeds} x --fpas {fpas}: {n:.0} cases, at most {MAX_GRID_CASES} in one grid (a larger design runs as a case table: aerocap run --cases FILE)"
-        ));
+        )));
     }
     Ok((a.values(), b.values()))
 }
 
 /// A bisection tolerance in [`MIN_TOLERANCE_DEG`], 10] deg.
-pub fn check_tolerance(flag: &str, tol_deg: f64) -> Result<(), String> {
+pub fn check_tolerance(flag: &str, tol_deg: f64) -> Result<(), CampaignError> {
     if tol_deg.is_finite() && (MIN_TOLERANCE_DEG..=10.0).contains(&tol_deg) {
         Ok(())
     } else {
-        Err(format!(
+        Err(CampaignError::input(field_of(flag), format!(
             "{flag} = {tol_deg}: allowed range [{MIN_TOLERANCE_DEG}, 10] deg (below, double precision cannot halve the bracket further)"
-        ))
+        )))
     }
 }
 
 /// Parse `start:stop:step` (e.g. `5:7:0.25`, `-30:-5:0.5`); a single number is a one-point range.
-pub fn parse_range(flag: &str, s: &str) -> Result<Range, String> {
+pub fn parse_range(flag: &str, s: &str) -> Result<Range, CampaignError> {
+    parse_range_text(flag, s).map_err(|m| CampaignError::input(field_of(flag), m))
+}
+
+/// The input a flag sets: `--theoretical-tol-deg` -> `theoretical_tol_deg`.
+fn field_of(flag: &str) -> String {
+    flag.trim_start_matches('-').replace('-', "_")
+}
+
+fn parse_range_text(flag: &str, s: &str) -> Result<Range, String> {
     let parts: Vec<&str> = s.split(':').collect();
     let num = |x: &str| {
         x.trim()

@@ -1,10 +1,10 @@
 //! The `montecarlo` job: dispersed cases drawn per (seed, case id), run as a campaign
 //! (parts, resume, lock, manifest) and published as `cases.parquet` + `summary.json`.
 
-use super::campaign::{run_campaign, CampaignOptions, CampaignReport, CaseSource, PartCases};
-pub use super::campaign::{HistorySelection, Shard};
 use super::draw::{draw_case_flying, Drawn};
 use super::error::CampaignError;
+use super::runner::{run_campaign, CampaignOptions, CampaignReport, CaseSource, PartCases};
+pub use super::runner::{HistorySelection, Shard};
 use crate::engine::RunConfig;
 use crate::output::{standard_metadata, Column, ProgressMode, BUILD_COMMIT};
 use crate::scenario::Scenario;
@@ -61,9 +61,9 @@ pub(crate) struct Draws {
 }
 
 fn drawn_columns(ids: &[u64], drawn: &[Drawn]) -> Vec<Column> {
-    let cases: Vec<crate::schema::CaseRef> =
+    let cases: Vec<super::columns::CaseRef> =
         ids.iter().copied().zip(drawn.iter().copied()).collect();
-    crate::schema::columns(crate::schema::DRAWS, &cases)
+    crate::schema::columns(super::columns::DRAWS, &cases)
 }
 
 impl CaseSource for Draws {
@@ -145,13 +145,15 @@ pub fn identity(s: &Scenario, o: &McOptions) -> Result<Identity, CampaignError> 
 
 pub fn run(s: &Scenario, o: &McOptions) -> Result<CampaignReport, CampaignError> {
     if o.cases == 0 {
-        return Err(CampaignError::Input(
-            "--cases = 0: allowed range 1 or more".into(),
+        return Err(CampaignError::input(
+            "cases",
+            "--cases = 0: allowed range 1 or more",
         ));
     }
     if o.batch_cases == 0 {
-        return Err(CampaignError::Input(
-            "--batch-cases = 0: allowed range 1 or more".into(),
+        return Err(CampaignError::input(
+            "batch_cases",
+            "--batch-cases = 0: allowed range 1 or more",
         ));
     }
     crate::scenario::check_nominal(s)?;

@@ -1,16 +1,16 @@
 //! The corridor datasets: `cases.parquet` (one row per grid point, then the summary columns)
 //! and `corridor.parquet` (one row per speed).
 
-use super::Field;
-use crate::campaign::corridor::{CapturableBand, Coverage, TheoreticalCorridor};
-use crate::campaign::grid::GridPoint;
+use super::bands::{CapturableBand, Coverage, TheoreticalCorridor};
+use super::grid::GridPoint;
+use crate::schema::{Field, CASE_ID};
 
 /// A grid case: its id and point.
 pub type GridCase = (u64, GridPoint);
 
 pub const GRID_POINT: &[Field<GridCase>] = &[
     Field::u64(
-        super::CASE_ID,
+        CASE_ID,
         "-",
         "0-based index in the grid (speed-major)",
         |c: &GridCase| c.0,

@@ -1,16 +1,15 @@
 //! The `corridor` job: one lockstep batch over the grid, its dataset, map and corridors.
 
-use super::corridor::{
+use super::bands::{
     capturable, coverage, theoretical, CapturableBand, Coverage, TheoreticalCorridor,
 };
-use super::dataset::summary_columns;
+use super::columns::{CorridorRow, GridCase, CORRIDOR, GRID_POINT};
 use super::grid::{speed_fpa_grid, GridPoint};
+use crate::campaign::CampaignError;
 use crate::engine::{run_batch_observed, BatchStats, Summary};
-use crate::montecarlo::CampaignError;
 use crate::output::{standard_metadata, write_parquet_atomic, Column, Progress, ProgressMode};
-use crate::plots;
 use crate::scenario::Scenario;
-use crate::schema::CorridorRow;
+use crate::schema::summary_columns;
 use serde::Serialize;
 use std::path::Path;
 
@@ -39,12 +38,15 @@ pub fn corridor(
     progress: ProgressMode,
 ) -> Result<CorridorRun, CampaignError> {
     if speeds.len() * fpas.len() > super::MAX_GRID_CASES {
-        return Err(CampaignError::Input(format!(
-            "{} x {} grid: at most {} cases",
-            speeds.len(),
-            fpas.len(),
-            super::MAX_GRID_CASES
-        )));
+        return Err(CampaignError::input(
+            "speeds",
+            format!(
+                "{} x {} grid: at most {} cases",
+                speeds.len(),
+                fpas.len(),
+                super::MAX_GRID_CASES
+            ),
+        ));
     }
     let cfg = crate::setup::run_config(s)?;
     let (points, cases) = speed_fpa_grid(s, &cfg, speeds, fpas)?;
@@ -74,13 +76,13 @@ pub fn corridor(
 
 pub fn cases_columns(run: &CorridorRun) -> Vec<Column> {
     let refs: Vec<&Summary> = run.summaries.iter().collect();
-    let grid: Vec<crate::schema::GridCase> = (0u64..).zip(run.points.iter().copied()).collect();
-    let mut cols = crate::schema::columns(crate::schema::GRID_POINT, &grid);
+    let grid: Vec<GridCase> = (0u64..).zip(run.points.iter().copied()).collect();
+    let mut cols = crate::schema::columns(GRID_POINT, &grid);
     cols.extend(summary_columns(&refs));
     cols
 }
 
-/// One row per speed (`schema::CORRIDOR`).
+/// One row per speed (`columns::CORRIDOR`).
 pub fn corridor_columns(run: &CorridorRun) -> Vec<Column> {
     let rows: Vec<CorridorRow> = run
         .capturable
@@ -97,7 +99,7 @@ pub fn corridor_columns(run: &CorridorRun) -> Vec<Column> {
             }
         })
         .collect();
-    crate::schema::columns(crate::schema::CORRIDOR, &rows)
+    crate::schema::columns(CORRIDOR, &rows)
 }
 
 /// Write DIR/cases.parquet, DIR/corridor.parquet and DIR/<map_stem>.{svg,png}.
@@ -113,7 +115,7 @@ pub fn write_corridor(
     write_parquet_atomic(&dir.join("cases.parquet"), cases_columns(run), &md)?;
     write_parquet_atomic(&dir.join("corridor.parquet"), corridor_columns(run), &md)?;
     let refs: Vec<&Summary> = run.summaries.iter().collect();
-    Ok(plots::corridor_map(
+    Ok(super::map::corridor_map(
         &dir.join(map_stem),
         title,
         &run.points,

@@ -1,9 +1,9 @@
 //! Corridor map like thesis figure 4.28: one coloured cell per (flight-path angle, speed)
 //! case, by outcome class.
 
-use super::PlotResult;
-use crate::campaign::grid::GridPoint;
+use super::grid::GridPoint;
 use crate::engine::{Outcome, Summary};
+use crate::plots::PlotResult;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -36,7 +36,7 @@ fn draw<DB: DrawingBackend>(
     pts: &[GridPoint],
     sums: &[&Summary],
 ) -> PlotResult {
-    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| super::PlotError::draw(x);
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| crate::plots::PlotError::draw(x);
     let xs: Vec<f64> = pts.iter().map(|p| p.flight_path_angle_deg).collect();
     let ys: Vec<f64> = pts.iter().map(|p| p.speed_km_s).collect();
     let (dx, dy) = (step_of(xs.clone()), step_of(ys.clone()));
@@ -100,7 +100,7 @@ fn draw<DB: DrawingBackend>(
 
 /// Write `<stem>.svg` and `<stem>.png`.
 pub fn corridor_map(stem: &Path, title: &str, pts: &[GridPoint], sums: &[&Summary]) -> PlotResult {
-    super::svg_and_png(
+    crate::plots::svg_and_png(
         stem,
         (900, 520),
         |r| draw(r, title, pts, sums),

@@ -3,9 +3,9 @@
 //! only, so case k is the same vehicle and atmosphere under every law and the differences
 //! are paired: per case, law B minus law A.
 
-use super::campaign::read_summary;
 use super::error::CampaignError;
 use super::run::{run, McOptions};
+use super::runner::read_summary;
 use super::stats::{McStats, Percentiles};
 use crate::output::read_f64_columns;
 use crate::plots::{line_plot, Series};
@@ -65,16 +65,19 @@ pub fn compare(
     o: &McOptions,
 ) -> Result<CompareReport, CampaignError> {
     if modes.len() < 2 {
-        return Err(CampaignError::Input(format!(
-            "--modes = {}: name at least two guidance modes, comma-separated",
-            modes.join(",")
-        )));
+        return Err(CampaignError::input(
+            "modes",
+            format!(
+                "--modes = {}: name at least two guidance modes, comma-separated",
+                modes.join(",")
+            ),
+        ));
     }
     // Every mode is checked before any flies: a bad or repeated name costs nothing.
     let mut scenarios = Vec::with_capacity(modes.len());
     for (i, mode) in modes.iter().enumerate() {
         if let Some(j) = modes[..i].iter().position(|m| m == mode) {
-            return Err(CampaignError::Input(format!(
+            return Err(CampaignError::input("modes", format!(
                 "--modes = {}: \"{mode}\" is named twice (positions {} and {}); each law flies once",
                 modes.join(","),
                 j + 1,
@@ -83,7 +86,7 @@ pub fn compare(
         }
         let mut sm = s.clone();
         sm.guidance.mode = mode.clone();
-        crate::scenario::validate(&sm)?;
+        crate::setup::validate(&sm)?;
         scenarios.push(sm);
     }
     let mut laws = vec![];

@@ -2,9 +2,9 @@
 //! of arrival speeds, L/D and ballistic coefficients, with the peak g-load, heat flux and
 //! heat load along each limiting trajectory (full lift up at the undershoot angle, full lift
 //! down at the overshoot angle). Every point's bisections advance together as one lockstep
-//! batch ([`super::corridor::theoretical_at`]); the limiting trajectories fly as one more.
+//! batch ([`super::bands::theoretical_at`]); the limiting trajectories fly as one more.
 
-use super::corridor::{theoretical_at, CorridorPoint, OpenLoop, TheoreticalCorridor};
+use super::bands::{theoretical_at, CorridorPoint, OpenLoop, TheoreticalCorridor};
 use crate::engine::Summary;
 use crate::scenario::{arrival, Scenario, ScenarioError};
 
@@ -65,17 +65,21 @@ impl FeasibilityAxes {
         s: &Scenario,
         text: AxesText,
         name: impl Fn(&str) -> String,
-    ) -> Result<FeasibilityAxes, String> {
+    ) -> Result<FeasibilityAxes, crate::campaign::CampaignError> {
+        use crate::campaign::CampaignError;
         let axis = |key: &str, v: &str| super::parse_range(&name(key), v).map(|r| r.values());
         let speeds = match (text.v_infinity, text.speeds) {
             (Some(v), _) => Speeds::VInfinity(axis("v_infinity", v)?),
             (None, Some(v)) => Speeds::Interface(axis("speeds", v)?),
             (None, None) => {
-                return Err(format!(
-                    "{}: give the speed axis, {} or {} (start:stop:step)",
-                    name("speeds"),
-                    name("v_infinity"),
-                    name("speeds")
+                return Err(CampaignError::input(
+                    "speeds",
+                    format!(
+                        "{}: give the speed axis, {} or {} (start:stop:step)",
+                        name("speeds"),
+                        name("v_infinity"),
+                        name("speeds")
+                    ),
                 ))
             }
         };
@@ -85,9 +89,12 @@ impl FeasibilityAxes {
         };
         let axes = FeasibilityAxes::new(s, speeds, axis("lift_to_drag", text.lift_to_drag)?, betas);
         if axes.points() > MAX_FEASIBILITY_POINTS {
-            return Err(format!(
-                "points: {} > {MAX_FEASIBILITY_POINTS} (the most in one chart)",
-                axes.points()
+            return Err(CampaignError::input(
+                "points",
+                format!(
+                    "points: {} > {MAX_FEASIBILITY_POINTS} (the most in one chart)",
+                    axes.points()
+                ),
             ));
         }
         Ok(axes)
@@ -263,8 +270,8 @@ pub fn write_feasibility(
     axes: &FeasibilityAxes,
     pts: &[FeasibilityPoint],
     command_line: &str,
-) -> Result<Vec<String>, crate::montecarlo::CampaignError> {
-    std::fs::create_dir_all(dir).map_err(|e| crate::montecarlo::CampaignError::io(dir, e))?;
+) -> Result<Vec<String>, crate::campaign::CampaignError> {
+    std::fs::create_dir_all(dir).map_err(|e| crate::campaign::CampaignError::io(dir, e))?;
     let cols = feasibility_columns(axes, pts);
     let mut md = crate::output::standard_metadata(&s.to_toml(), command_line);
     md.push((
@@ -281,7 +288,7 @@ fn charts(
     s: &Scenario,
     axes: &FeasibilityAxes,
     pts: &[FeasibilityPoint],
-) -> Result<Vec<String>, crate::montecarlo::CampaignError> {
+) -> Result<Vec<String>, crate::campaign::CampaignError> {
     use crate::plots::{contour_chart, ChartText, Grid};
     let (nl, nb) = (
         axes.lift_to_drag.len(),

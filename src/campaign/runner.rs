@@ -345,7 +345,7 @@ fn fly_part(
     })?;
     hist.finish(None)?;
     let sums: Vec<_> = outs.iter().map(|x| &x.summary).collect();
-    cols.extend(crate::campaign::dataset::summary_columns(&sums));
+    cols.extend(crate::schema::summary_columns(&sums));
     write_parquet_atomic(&part_path(parts_dir, k), cols, part_md)?;
     Ok(if hp.exists() {
         Some(sha256_file(&hp)?)

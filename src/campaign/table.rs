@@ -10,14 +10,15 @@
 //! batches of their own, with results identical to one-case runs. The planet, atmosphere
 //! model, heating model and target are the scenario's for every row.
 
-use super::campaign::{
+use super::error::CampaignError;
+use super::runner::{
     run_campaign, CampaignOptions, CampaignReport, CaseGroup, CaseSource, HistorySelection,
     PartCases, Shard,
 };
-use super::error::CampaignError;
 use crate::engine::RunConfig;
 use crate::output::{standard_metadata, Column, ProgressMode, BUILD_COMMIT};
-use crate::scenario::{apply_override, scenario_from_table, validate, Scenario};
+use crate::scenario::{apply_override, Scenario};
+use crate::setup::{scenario_from_table, validate};
 use crate::simulate::case_from_scenario;
 use crate::store::{scenario_sha256, sha256_file, Identity};
 use arrow::array::{
@@ -52,7 +53,7 @@ pub struct CaseTable {
 impl CaseTable {
     pub fn from_record_batches(batches: &[RecordBatch]) -> Result<CaseTable, CampaignError> {
         let Some(first) = batches.first() else {
-            return Err(CampaignError::Input("the case table has no rows".into()));
+            return Err(CampaignError::input("cases", "the case table has no rows"));
         };
         let names: Vec<String> = first
             .schema()
@@ -102,10 +103,13 @@ impl CaseTable {
                             .collect(),
                     )
                 } else {
-                    return Err(CampaignError::Input(format!(
+                    return Err(CampaignError::input(
+                        name,
+                        format!(
                         "case table column {name}: type {} (allowed: numbers, strings, booleans)",
                         a.data_type()
-                    )));
+                    ),
+                    ));
                 };
                 vals = Some(match (vals, part) {
                     (None, p) => p,
@@ -122,9 +126,10 @@ impl CaseTable {
                         TableValues::Flag(a)
                     }
                     _ => {
-                        return Err(CampaignError::Input(format!(
-                            "case table column {name}: mixed types"
-                        )))
+                        return Err(CampaignError::input(
+                            name,
+                            format!("case table column {name}: mixed types"),
+                        ))
                     }
                 });
             }
@@ -140,24 +145,28 @@ impl CaseTable {
         rows: usize,
     ) -> Result<CaseTable, CampaignError> {
         if rows == 0 {
-            return Err(CampaignError::Input("the case table has no rows".into()));
+            return Err(CampaignError::input("cases", "the case table has no rows"));
         }
         for (i, n) in names.iter().enumerate() {
             if let Some(j) = names[..i].iter().position(|m| m == n) {
-                return Err(CampaignError::Input(format!(
-                    "case table column {n}: named twice (columns {} and {}); each key once",
-                    j + 1,
-                    i + 1
-                )));
+                return Err(CampaignError::input(
+                    n,
+                    format!(
+                        "case table column {n}: named twice (columns {} and {}); each key once",
+                        j + 1,
+                        i + 1
+                    ),
+                ));
             }
             if !n.contains('.') {
-                return Err(CampaignError::Input(format!(
+                return Err(CampaignError::input(n, format!(
                     "case table column {n}: not a scenario key (section.key, e.g. entry.flight_path_angle_deg)"
                 )));
             }
             if n == crate::schema::CASE_ID {
-                return Err(CampaignError::Input(
-                    "case table column case_id: reserved (the row index is the case id)".into(),
+                return Err(CampaignError::input(
+                    "case_id",
+                    "case table column case_id: reserved (the row index is the case id)",
                 ));
             }
         }
@@ -188,7 +197,7 @@ impl CaseTable {
                 .position()
                 .map(|p| format!(" line {}", p.line()))
                 .unwrap_or_default();
-            CampaignError::Input(format!("case table{at}: {e}"))
+            CampaignError::input("cases", format!("case table{at}: {e}"))
         };
         let names: Vec<String> = r
             .headers()
@@ -197,7 +206,7 @@ impl CaseTable {
             .map(str::to_string)
             .collect();
         if names.is_empty() || names.iter().all(String::is_empty) {
-            return Err(CampaignError::Input("the case table is empty".into()));
+            return Err(CampaignError::input("cases", "the case table is empty"));
         }
         let mut cells: Vec<Vec<(String, u64)>> = vec![vec![]; names.len()];
         let mut rows = 0;
@@ -240,10 +249,13 @@ impl CaseTable {
                     .map_err(|e| CampaignError::io(path, e))?;
                 CaseTable::from_record_batches(&batches)
             }
-            _ => Err(CampaignError::Input(format!(
-                "--cases = {}: expected a .csv or .parquet file",
-                path.display()
-            ))),
+            _ => Err(CampaignError::input(
+                "cases",
+                format!(
+                    "--cases = {}: expected a .csv or .parquet file",
+                    path.display()
+                ),
+            )),
         }
     }
 
@@ -260,12 +272,11 @@ impl CaseTable {
             if let Some(v) = value {
                 let v = if v == "NaN" { "nan".to_string() } else { v };
                 apply_override(&mut t, &format!("{name}={v}"))
-                    .map_err(|e| CampaignError::Input(format!("case table row {r}: {e}")))?;
+                    .map_err(|e| CampaignError::row(r, e))?;
             }
         }
-        let s = scenario_from_table(t)
-            .map_err(|e| CampaignError::Input(format!("case table row {r}: {e}")))?;
-        validate(&s).map_err(|e| CampaignError::Input(format!("case table row {r}: {e}")))?;
+        let s = scenario_from_table(t).map_err(|e| CampaignError::row(r, e))?;
+        validate(&s).map_err(|e| CampaignError::row(r, e))?;
         Ok(s)
     }
 
@@ -313,7 +324,7 @@ fn csv_column(name: &str, col: &[(String, u64)]) -> Result<TableValues, Campaign
     let is_flag = |x: &str| x == "true" || x == "false";
     let wrong = |row: usize, what: &str| {
         let (x, line) = &col[row];
-        CampaignError::Input(format!(
+        CampaignError::input(name, format!(
             "case table row {row} (line {line}), column {name}: {:?} is not {what} (the column's first value is)",
             cut(x)
         ))
@@ -358,7 +369,7 @@ fn cut(x: &str) -> String {
 pub fn base_table(s: &Scenario) -> Result<toml::Table, CampaignError> {
     s.to_toml()
         .parse::<toml::Table>()
-        .map_err(|e| CampaignError::Input(format!("scenario: {e}")))
+        .map_err(|e| CampaignError::input("scenario", format!("scenario: {e}")))
 }
 
 pub(crate) struct TableSource {
@@ -467,7 +478,7 @@ fn check_row_mission(base: &Scenario, s: &Scenario, r: usize) -> Result<(), Camp
         if a == b {
             Ok(())
         } else {
-            Err(CampaignError::Input(format!(
+            Err(CampaignError::input("cases", format!(
                 "case table row {r}: {what} differs from the scenario's; the rows of one run share the planet, atmosphere model, heating model and target (split the table by it)"
             )))
         }
@@ -512,8 +523,7 @@ fn row_configs(
         let k = match keys.get(&key) {
             Some(&k) => k,
             None => {
-                let cfg = crate::setup::run_config(&s)
-                    .map_err(|e| CampaignError::Input(format!("case table row {r}: {e}")))?;
+                let cfg = crate::setup::run_config(&s).map_err(|e| CampaignError::row(r, e))?;
                 configs.push(Arc::new(cfg));
                 keys.insert(key, configs.len() as u32 - 1);
                 configs.len() as u32 - 1

@@ -162,7 +162,7 @@ impl OpenLoop {
                 c.vehicle.ballistic_coefficient_kg_m2 = p.ballistic_coefficient_kg_m2;
                 c.entry.flight_path_angle_deg = fpa;
                 c.guidance.constant_bank_deg = bank;
-                crate::scenario::validate(&c)?;
+                crate::setup::validate(&c)?;
                 Ok(case_from_scenario(&c, &self.cfg, false))
             })
             .collect::<Result<Vec<_>, ScenarioError>>()?;

@@ -1,8 +1,8 @@
 //! The drawn inputs of a Monte Carlo case (`cases.parquet` of `aerocap montecarlo`, before
 //! the summary columns).
 
-use super::Field;
-use crate::montecarlo::Drawn;
+use super::Drawn;
+use crate::schema::{Field, CASE_ID};
 
 /// A case id with its draws.
 pub type CaseRef = (u64, Drawn);
@@ -17,7 +17,7 @@ macro_rules! drawn {
 
 pub const DRAWS: &[Field<CaseRef>] = &[
     Field::u64(
-        super::CASE_ID,
+        CASE_ID,
         "-",
         "case index; the draws depend on (seed, case_id) only",
         |c: &CaseRef| c.0,

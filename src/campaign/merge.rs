@@ -4,14 +4,14 @@
 //! case id in order, `histories.parquet`, and `summary.json` computed by the same code from
 //! the same rows in the same order, hence equal to the one-machine run's.
 
-use super::campaign::{
-    read_summary, remove_own_files, verify_outputs, write_summary, Shard, OUTPUT_FILES,
-};
 use super::error::CampaignError;
 use super::publish::Publisher;
+use super::runner::{
+    read_summary, remove_own_files, verify_outputs, write_summary, Shard, OUTPUT_FILES,
+};
 use super::stats::McStats;
 use crate::output::BUILD_COMMIT;
-use crate::scenario::parse_with_overrides;
+use crate::setup::parse_with_overrides;
 use crate::store::{
     remove_stale_temporaries, sha256_file, DirLock, Identity, Manifest, StoreError,
 };
@@ -43,23 +43,30 @@ fn open(path: &Path) -> Result<ParquetRecordBatchReader, CampaignError> {
 /// Check the shard directories and return their manifests in shard order.
 fn check_shards(dirs: &[PathBuf]) -> Result<Vec<(PathBuf, Manifest)>, CampaignError> {
     if dirs.is_empty() {
-        return Err(CampaignError::Input(
-            "merge: name the shard directories".into(),
+        return Err(CampaignError::input(
+            "shards",
+            "merge: name the shard directories",
         ));
     }
     let mut found: Vec<(PathBuf, Manifest)> = vec![];
     for d in dirs {
         let m = Manifest::read(d)?.ok_or_else(|| {
-            CampaignError::Input(format!(
-                "{}: no manifest.json (not a campaign directory)",
-                d.display()
-            ))
+            CampaignError::input(
+                "shards",
+                format!(
+                    "{}: no manifest.json (not a campaign directory)",
+                    d.display()
+                ),
+            )
         })?;
         if !m.complete {
-            return Err(CampaignError::Input(format!(
-                "{}: the shard is not finished (resume it first)",
-                d.display()
-            )));
+            return Err(CampaignError::input(
+                "shards",
+                format!(
+                    "{}: the shard is not finished (resume it first)",
+                    d.display()
+                ),
+            ));
         }
         for (name, hash) in &m.outputs {
             if &sha256_file(&d.join(name))? != hash {
@@ -78,29 +85,36 @@ fn check_shards(dirs: &[PathBuf]) -> Result<Vec<(PathBuf, Manifest)>, CampaignEr
         let mut a = m.identity.clone();
         a.shard_index = first.shard_index;
         if let Some(diff) = first.first_difference(&a) {
-            return Err(CampaignError::Input(format!(
-                "{}: another campaign than {} ({diff})",
-                d.display(),
-                found[0].0.display()
-            )));
+            return Err(CampaignError::input(
+                "shards",
+                format!(
+                    "{}: another campaign than {} ({diff})",
+                    d.display(),
+                    found[0].0.display()
+                ),
+            ));
         }
     }
     let mut by_index: Vec<Option<(PathBuf, Manifest)>> = vec![None; count as usize];
     for (d, m) in found {
         let k = m.identity.shard_index as usize;
         if let Some((other, _)) = &by_index[k] {
-            return Err(CampaignError::Input(format!(
-                "shard {k}/{count} given twice: {} and {}",
-                other.display(),
-                d.display()
-            )));
+            return Err(CampaignError::input(
+                "shards",
+                format!(
+                    "shard {k}/{count} given twice: {} and {}",
+                    other.display(),
+                    d.display()
+                ),
+            ));
         }
         by_index[k] = Some((d, m));
     }
     if let Some(k) = by_index.iter().position(Option::is_none) {
-        return Err(CampaignError::Input(format!(
-            "shard {k}/{count} is missing: the union would not be the whole campaign"
-        )));
+        return Err(CampaignError::input(
+            "shards",
+            format!("shard {k}/{count} is missing: the union would not be the whole campaign"),
+        ));
     }
     Ok(by_index.into_iter().map(|x| x.expect("checked")).collect())
 }
@@ -251,7 +265,7 @@ fn check_out(out: &Path, identity: &Identity, overwrite: bool) -> Result<OutStat
         remove_own_files(out);
     }
     let refuse = |what: String| {
-        CampaignError::Input(format!(
+        CampaignError::input("out", format!(
             "{}: holds {what}; merge into another --out, or replace aerocap's files there with --overwrite",
             out.display()
         ))

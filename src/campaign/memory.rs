@@ -4,10 +4,10 @@
 //! are those of the CLI's `cases.parquet` for the same inputs (a case's result depends only
 //! on its own inputs, never on the part it flies in).
 
-use super::campaign::{CaseSource, Shard};
 use super::error::CampaignError;
 use super::publish::Publisher;
 use super::run::{campaign_metadata, Draws, McOptions};
+use super::runner::{CaseSource, Shard};
 use super::stats::McStats;
 use super::table::{CaseTable, TableSource};
 use crate::engine::RunConfig;
@@ -31,13 +31,15 @@ pub struct MemoryCampaign {
 
 fn check_counts(cases: u64, batch_cases: u64) -> Result<(), CampaignError> {
     if cases == 0 {
-        return Err(CampaignError::Input(
-            "cases = 0: allowed range 1 or more".into(),
+        return Err(CampaignError::input(
+            "cases",
+            "cases = 0: allowed range 1 or more",
         ));
     }
     if batch_cases == 0 {
-        return Err(CampaignError::Input(
-            "batch_cases = 0: allowed range 1 or more".into(),
+        return Err(CampaignError::input(
+            "batch_cases",
+            "batch_cases = 0: allowed range 1 or more",
         ));
     }
     Ok(())
@@ -97,8 +99,9 @@ impl MemoryCampaign {
     ) -> Result<MemoryCampaign, CampaignError> {
         let n = shard.len(source.total());
         if n == 0 {
-            return Err(CampaignError::Input(
-                "no cases in this shard (cases must exceed the shard index)".into(),
+            return Err(CampaignError::input(
+                "cases",
+                "no cases in this shard (cases must exceed the shard index)",
             ));
         }
         let target = (
@@ -139,7 +142,7 @@ impl MemoryCampaign {
         let mut cols = std::mem::take(&mut part.columns);
         let outs = part.fly_windows(&vec![false; ids.len()], &self.done, &mut |_, _| Ok(()))?;
         let sums: Vec<_> = outs.iter().map(|x| &x.summary).collect();
-        cols.extend(crate::campaign::dataset::summary_columns(&sums));
+        cols.extend(crate::schema::summary_columns(&sums));
         let batch = crate::output::columns_to_batch(cols).map_err(CampaignError::Data)?;
         self.publisher.push(&batch)?;
         self.next_part += 1;
