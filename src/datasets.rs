@@ -54,7 +54,9 @@ const CAMPAIGN: &str = "\
   SHA-256) while running; a part whose sidecar is missing or disagrees is recomputed. The parts
   are removed once `cases.parquet` is published; nothing else in `parts/` is touched.
 - `cases.parquet` (one row group per part, rows in case-id order; ids checked unique and
-  complete before publication), `summary.json`, plots, optional `histories.parquet`.
+  complete before publication), `summary.json`, plots, `report.md` (the counts with their
+  bounds, the statistics, the plots with captions that count what each leaves out), optional
+  `histories.parquet`.
 ";
 
 const SUMMARY_JSON: &str = "\

@@ -33,6 +33,8 @@ mod planets;
 mod predguid_parts;
 #[path = "suite/regression.rs"]
 mod regression;
+#[path = "suite/sampling.rs"]
+mod sampling;
 #[path = "suite/sensitivity.rs"]
 mod sensitivity;
 #[path = "suite/validation_acceptance.rs"]

@@ -274,6 +274,44 @@ def aim(
     )
 
 
+def compare(
+    modes: Sequence[str] = ("predguid", "fnpag"),
+    cases: int = 1000,
+    seed: int = 1,
+    scenario: ScenarioLike = None,
+    overrides: Optional[Mapping[str, Any]] = None,
+    out: Optional[Union[str, os.PathLike]] = None,
+) -> Tuple[Dict[str, pa.Table], Dict[str, Any]]:
+    """The same Monte Carlo flown by each law of ``modes`` (common draws), as
+    ``aerocap compare --modes A,B --cases N --seed S``: ``({mode: cases table}, report)``,
+    the report being compare.json (each law's statistics with their confidence bounds, the
+    paired differences). The campaign directories go to ``out`` (kept), or to a temporary
+    directory that is removed."""
+    import pyarrow.parquet as pq
+    import tempfile
+
+    def fly(d: str) -> Tuple[Dict[str, pa.Table], Dict[str, Any]]:
+        cmd = _command("compare", overrides=overrides)
+        report = json.loads(
+            _native.compare_json(
+                _scenario_text(scenario), _sets(overrides), [str(m) for m in modes],
+                int(cases), int(seed), str(d), cmd,
+            )
+        )
+        tables = {
+            law["mode"]: pq.read_table(os.path.join(d, law["mode"], "cases.parquet"))
+            for law in report["laws"]
+        }
+        return tables, report
+
+    if out is not None:
+        return fly(os.fspath(out))
+    with tempfile.TemporaryDirectory(prefix="aerocap-compare-") as d:
+        tables, report = fly(d)
+        # The tables are read into memory before the directory goes.
+        return {k: v.combine_chunks() for k, v in tables.items()}, report
+
+
 def sensitivity(
     scenario: ScenarioLike = None,
     overrides: Optional[Mapping[str, Any]] = None,

@@ -1,7 +1,7 @@
 """Type stubs of the public API (python/aerocap/__init__.py)."""
 
 import os
-from typing import Any, Dict, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 import pyarrow as pa
 
@@ -57,6 +57,14 @@ def aim(
     candidates: int = ...,
     tol_deg: float = ...,
 ) -> Dict[str, Any]: ...
+def compare(
+    modes: Sequence[str] = ...,
+    cases: int = ...,
+    seed: int = ...,
+    scenario: ScenarioLike = ...,
+    overrides: Optional[Mapping[str, Any]] = ...,
+    out: Optional[Union[str, os.PathLike]] = ...,
+) -> Tuple[Dict[str, pa.Table], Dict[str, Any]]: ...
 def sensitivity(
     scenario: ScenarioLike = ...,
     overrides: Optional[Mapping[str, Any]] = ...,

@@ -66,4 +66,13 @@ def feasibility(
 def aim_json(
     toml_text: Optional[str], sets: List[str], cases: int, seed: int, candidates: int, tol_deg: float
 ) -> str: ...
+def compare_json(
+    toml_text: Optional[str],
+    sets: List[str],
+    modes: List[str],
+    cases: int,
+    seed: int,
+    out: str,
+    command_line: str,
+) -> str: ...
 def sensitivity_json(toml_text: Optional[str], sets: List[str], cases: int, seed: int) -> str: ...

@@ -319,6 +319,30 @@ fn sensitivity_json(
     serde_json::to_string(&r).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
 
+/// `compare`'s report as JSON (`compare.json`); each law's campaign directory under `out`.
+#[pyfunction]
+#[pyo3(signature = (toml_text, sets, modes, cases, seed, out, command_line))]
+#[allow(clippy::too_many_arguments)]
+fn compare_json(
+    py: Python<'_>,
+    toml_text: Option<&str>,
+    sets: Vec<String>,
+    modes: Vec<String>,
+    cases: u64,
+    seed: u64,
+    out: &str,
+    command_line: &str,
+) -> PyResult<String> {
+    let s = load(py, toml_text, &sets)?;
+    let mut o = aerocap::campaign::McOptions::new(std::path::PathBuf::from(out), cases, seed);
+    o.command_line = command_line.to_string();
+    o.progress = aerocap::output::ProgressMode::Quiet;
+    let r = py
+        .detach(|| aerocap::campaign::compare(&s, &modes, &o))
+        .map_err(|e| from_campaign(py, e))?;
+    serde_json::to_string(&r).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
@@ -331,6 +355,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_cases, m)?)?;
     m.add_function(wrap_pyfunction!(feasibility, m)?)?;
     m.add_function(wrap_pyfunction!(aim_json, m)?)?;
+    m.add_function(wrap_pyfunction!(compare_json, m)?)?;
     m.add_function(wrap_pyfunction!(sensitivity_json, m)?)?;
     m.add_class::<Campaign>()?;
     Ok(())

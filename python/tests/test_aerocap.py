@@ -243,6 +243,27 @@ def test_feasibility_equals_cli(tmp_path):
     assert ours.num_rows == 9
 
 
+def test_compare_equals_cli(tmp_path):
+    cli("compare", "--modes", "predguid,fnpag", "--cases", "40", "--seed", "3",
+        "--out", str(tmp_path / "cli"))
+    tables, report = aerocap.compare(["predguid", "fnpag"], cases=40, seed=3)
+
+    def strip(x):
+        # Where and how fast it ran, not what it computed.
+        if isinstance(x, dict):
+            return {k: strip(v) for k, v in x.items() if k not in ("dir", "cases_per_s", "wall_s")}
+        if isinstance(x, list):
+            return [strip(v) for v in x]
+        return x
+
+    theirs = json.loads((tmp_path / "cli" / "compare.json").read_text())
+    assert strip(report) == strip(theirs)
+    for mode in ("predguid", "fnpag"):
+        cli_table = pq.read_table(tmp_path / "cli" / mode / "cases.parquet")
+        assert tables[mode].replace_schema_metadata(None).equals(
+            cli_table.combine_chunks().replace_schema_metadata(None))
+
+
 def test_aim_and_sensitivity_equal_cli(tmp_path):
     capsule = str(ROOT / "data" / "scenarios" / "mars_capsule.toml")
     cli("aim", "--scenario", capsule, "--cases", "60", "--candidates", "3", "--tol-deg", "0.05",

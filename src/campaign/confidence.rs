@@ -171,6 +171,7 @@ fn continued_fraction(x: f64, a: f64, b: f64) -> f64 {
 
 /// ln Gamma(x), x > 0: the Lanczos approximation (g = 7, 9 terms; relative error near
 /// 1e-15), with the reflection-free shift for x < 0.5 unnecessary here (a, b >= 1).
+#[allow(clippy::excessive_precision)]
 fn ln_gamma(x: f64) -> f64 {
     const G: f64 = 7.0;
     const C: [f64; 9] = [

@@ -1,5 +1,6 @@
 //! Drawing one case's truth from the scenario's `[dispersions]`.
 
+use super::sampling::{Sampler, DIM_PROFILE_WEIGHT, DIM_WIND_SCALE};
 use crate::engine::{BankProgram, CaseSpec, GaussMarkov, NavigationErrors, RunConfig};
 use crate::rng::{
     CaseRng, STREAM_DENSITY_PROFILE, STREAM_NAV_BIAS, STREAM_NAV_POSITION, STREAM_NAV_SCALE,
@@ -84,33 +85,71 @@ fn sample_within(rng: &mut CaseRng, d: Dist, truncation_sigmas: f64, r: &Physica
 
 const MAX_REDRAWS: usize = 1000;
 
-/// The dispersed case `case_id` of `seed`. The guidance's nominal vehicle stays the scenario's.
+/// The dispersed case `case_id` of a campaign of `cases` cases of `seed`. The guidance's
+/// nominal vehicle stays the scenario's.
 pub fn draw_case(
     s: &Scenario,
     cfg: &RunConfig,
     seed: u64,
+    cases: u64,
     case_id: u64,
     record: bool,
 ) -> (CaseSpec, Drawn) {
-    draw_case_flying(s, crate::setup::bank_program(s), cfg, seed, case_id, record)
+    let sampler = sampler_of(s, seed, cases);
+    let bank = crate::setup::bank_program(s);
+    draw_case_flying(s, bank, cfg, &sampler, case_id, record)
 }
 
-/// [`draw_case`] with the scenario's bank program given (shared by a part's cases).
+/// The sampler of a campaign of `cases` cases of `seed` over the scenario's dispersions.
+pub fn sampler_of(s: &Scenario, seed: u64, cases: u64) -> Sampler {
+    let d = &s.dispersions;
+    Sampler::new(d.sampling, seed, cases, d.truncation_sigmas)
+}
+
+/// The draw of an input `dim`: the sampler's point through the inverse CDF when it lies in
+/// the physical range, else (and for random sampling) draws from the input's stream.
+fn sampled(
+    sampler: &Sampler,
+    case_id: u64,
+    dim: usize,
+    rng: &mut CaseRng,
+    (d, truncation_sigmas): (Dist, f64),
+    r: &PhysicalRange,
+) -> f64 {
+    if let Some(u) = sampler.uniform(case_id, dim, rng) {
+        let x = sampler.quantile(d, u);
+        if r.allows(x) {
+            return x;
+        }
+    }
+    sample_within(rng, d, truncation_sigmas, r)
+}
+
+/// [`draw_case`] with the campaign's sampler and the scenario's bank program given (shared
+/// by a part's cases).
 pub fn draw_case_flying(
     s: &Scenario,
     bank: BankProgram,
     cfg: &RunConfig,
-    seed: u64,
+    sampler: &Sampler,
     case_id: u64,
     record: bool,
 ) -> (CaseSpec, Drawn) {
+    let seed = sampler.seed();
     let d = &s.dispersions;
     let p = d.parameters();
     let ranges = crate::scenario::physical_ranges(s);
     let mut x = [0.0; 8];
     for (i, (_, _, dist)) in p.iter().enumerate() {
         let mut rng = CaseRng::new(seed, case_id, STREAM_PARAMETER_BASE + i as u64);
-        x[i] = sample_within(&mut rng, *dist, d.truncation_sigmas, &ranges[i]);
+        x[i] = sampled(
+            sampler,
+            case_id,
+            i,
+            &mut rng,
+            (*dist, d.truncation_sigmas),
+            &ranges[i],
+        );
     }
     // The drawn entry and nose radius only: no copy of the scenario (its bank schedule may
     // hold 10^6 points).
@@ -163,7 +202,14 @@ pub fn draw_case_flying(
             sigma: d.density_profile_sigma,
             half_width: 0.0,
         };
-        drawn.density_profile_weight = sample_within(&mut rng, dist, 0.0, &range);
+        drawn.density_profile_weight = sampled(
+            sampler,
+            case_id,
+            DIM_PROFILE_WEIGHT,
+            &mut rng,
+            (dist, 0.0),
+            &range,
+        );
         spec.density_profile_weight = drawn.density_profile_weight;
     }
     if d.wind_scale_sigma > 0.0 {
@@ -179,7 +225,15 @@ pub fn draw_case_flying(
             sigma: d.wind_scale_sigma,
             half_width: 0.0,
         };
-        drawn.wind_scale_factor = 1.0 + sample_within(&mut rng, dist, 0.0, &range);
+        drawn.wind_scale_factor = 1.0
+            + sampled(
+                sampler,
+                case_id,
+                DIM_WIND_SCALE,
+                &mut rng,
+                (dist, 0.0),
+                &range,
+            );
         spec.wind_scale = s.atmosphere.wind_scale * drawn.wind_scale_factor;
     }
     if d.navigation_dispersed() {

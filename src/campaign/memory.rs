@@ -62,6 +62,7 @@ impl MemoryCampaign {
         o.shard = shard;
         o.command_line = command_line.to_string();
         let md = campaign_metadata(s, &o);
+        super::sampling::check_cases(s.dispersions.sampling, cases, "cases")?;
         let source = Draws {
             s: s.clone(),
             seed,

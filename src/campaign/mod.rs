@@ -17,13 +17,15 @@ mod error;
 mod memory;
 mod merge;
 pub mod publish;
+mod report;
 mod run;
 mod runner;
+pub mod sampling;
 pub mod stats;
 mod table;
 
 pub use compare::{compare, table_markdown, CompareReport, LawResult, Paired};
-pub use draw::{draw_case, Drawn};
+pub use draw::{draw_case, sampler_of, Drawn};
 pub use error::CampaignError;
 pub use memory::MemoryCampaign;
 pub use merge::{merge, MergeReport};

@@ -46,19 +46,19 @@ const FPA_DRAWN: &str = "flight_path_angle_deg";
 const FPA_TABLE: &str = "entry.flight_path_angle_deg";
 
 /// What the plots need, accumulated case by case.
-struct PlotData {
-    lo: f64,
-    hi: f64,
-    counts: Vec<usize>,
-    captured_apoapses: usize,
-    stride: u64,
-    scatter: BTreeMap<String, Vec<(f64, f64)>>,
+pub(super) struct PlotData {
+    pub(super) lo: f64,
+    pub(super) hi: f64,
+    pub(super) counts: Vec<usize>,
+    pub(super) captured_apoapses: usize,
+    pub(super) stride: u64,
+    pub(super) scatter: BTreeMap<String, Vec<(f64, f64)>>,
     /// Sampled cases the scatter cannot show (no apoapsis: crash, hyperbolic; or off scale).
-    off_plot: usize,
+    pub(super) off_plot: usize,
     /// The band, target +- tolerance, km.
-    band: (f64, f64),
+    pub(super) band: (f64, f64),
     /// What flew: law, planet, vehicle, target (every title names it).
-    caption: String,
+    pub(super) caption: String,
 }
 
 /// The caption of a scenario's campaign plots: law, planet, vehicle, target.
@@ -310,6 +310,9 @@ impl Publisher {
         };
         if let (Some(dir), Some(p)) = (plot_dir, self.plots.take()) {
             draw_plots(dir, &stats, &p)?;
+            let stats = stats.finish();
+            super::report::write_report(dir, &stats, &p, &self.metadata)?;
+            return Ok(Some(stats));
         }
         Ok(Some(stats.finish()))
     }

@@ -79,9 +79,10 @@ impl CaseSource for Draws {
         // The dispersions leave the bank program alone: one copy of it serves the part (a
         // 20,000-point schedule was 320 KB a case).
         let bank = crate::setup::bank_program(&self.s);
+        let sampler = super::draw::sampler_of(&self.s, self.seed, self.cases);
         let (specs, drawn): (Vec<_>, Vec<_>) = ids
             .iter()
-            .map(|&id| draw_case_flying(&self.s, bank.clone(), cfg, self.seed, id, record(id)))
+            .map(|&id| draw_case_flying(&self.s, bank.clone(), cfg, &sampler, id, record(id)))
             .unzip();
         Ok(PartCases::single(cfg, specs, drawn_columns(ids, &drawn)))
     }
@@ -156,6 +157,7 @@ pub fn run(s: &Scenario, o: &McOptions) -> Result<CampaignReport, CampaignError>
             "--batch-cases = 0: allowed range 1 or more",
         ));
     }
+    super::sampling::check_cases(s.dispersions.sampling, o.cases, "--cases")?;
     crate::scenario::check_nominal(s)?;
     let src = Draws {
         s: s.clone(),

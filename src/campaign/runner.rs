@@ -284,6 +284,7 @@ pub(super) fn remove_own_files(dir: &Path) {
     }
     let mut names: Vec<String> = OUTPUT_FILES.iter().map(|s| s.to_string()).collect();
     names.push(MANIFEST_FILE.into());
+    names.push(super::report::REPORT_FILE.into());
     for stem in PLOT_STEMS {
         names.push(format!("{stem}.svg"));
         names.push(format!("{stem}.png"));

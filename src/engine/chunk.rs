@@ -160,7 +160,7 @@ impl Group {
             lanes.p.sin_bank = active.select(s, lanes.p.sin_bank);
             Some(a1)
         };
-        dead_reckoning(dy, &mut self.lanes, &mut self.slots, active, h);
+        dead_reckoning(dy, &self.lanes, &mut self.slots, active, h);
         let (y1, d0) = rk4::step_with_diagnostics(dy, &self.lanes.y, &self.lanes.p, h);
         counters.group_steps += 1;
         counters.group_derivative_evals += 4;

@@ -50,6 +50,8 @@ fn at_pass(s: &Option<Slot>, every: u64) -> bool {
 /// Each lane's navigation at a pass, by group (with its actuator rate), and the law's first
 /// prediction requests.
 type Navs = Vec<[Option<(Nav, f64)>; LANES]>;
+/// The prediction requests of a pass, each with its (group, lane).
+type Queue = VecDeque<((usize, usize), Job)>;
 
 pub(crate) fn guidance_pass<A: DensityModel>(
     dy: &Dynamics<'_, A>,
@@ -108,13 +110,9 @@ pub(crate) fn guidance_pass<A: DensityModel>(
 }
 
 /// Navigation and `begin` for every lane at a pass.
-fn begin<A: DensityModel>(
-    dy: &Dynamics<'_, A>,
-    groups: &mut [Group],
-    every: u64,
-) -> (Navs, VecDeque<((usize, usize), Job)>) {
+fn begin<A: DensityModel>(dy: &Dynamics<'_, A>, groups: &mut [Group], every: u64) -> (Navs, Queue) {
     let mut navs: Navs = Vec::with_capacity(groups.len());
-    let mut queue: VecDeque<((usize, usize), Job)> = VecDeque::new();
+    let mut queue: Queue = VecDeque::new();
     for (gi, g) in groups.iter_mut().enumerate() {
         let at_pass: [bool; LANES] = std::array::from_fn(|i| at_pass(&g.slots[i], every));
         let mut row: [Option<(Nav, f64)>; LANES] = [None; LANES];

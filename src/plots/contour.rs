@@ -39,7 +39,8 @@ pub struct ChartText<'a> {
 
 /// Five contour levels over [lo, hi], rounded to two significant digits.
 pub fn levels(lo: f64, hi: f64) -> Vec<f64> {
-    if !(hi > lo) {
+    // Also empty for a NaN bound.
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
         return vec![];
     }
     let mut out: Vec<f64> = (1..=5)

@@ -48,9 +48,23 @@ pub enum DistributionKind {
     TruncatedNormal,
 }
 
+/// How a Monte Carlo spreads its cases over the scalar inputs (`dispersions.sampling`,
+/// `crate::campaign::sampling`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Sampling {
+    /// Independent draws, one stream per input.
+    Random,
+    /// Owen-scrambled Sobol points by case index.
+    Sobol,
+    /// A Latin hypercube over the campaign's case count.
+    Lhs,
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DispersionsCfg {
+    pub sampling: Sampling,
     pub truncation_sigmas: f64,
     pub entry_speed_distribution: DistributionKind,
     pub entry_speed_sigma_km_s: f64,

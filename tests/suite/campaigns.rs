@@ -98,7 +98,7 @@ fn validation_zero_dispersions_reproduce_the_nominal_case() {
     let cfg = config(&s);
     let nominal = run(&s, false).summary;
     for id in [0, 7, 123_456] {
-        let (spec, _) = draw_case(&s, &cfg, 9, id, false);
+        let (spec, _) = draw_case(&s, &cfg, 9, 200_000, id, false);
         let out = aerocap::engine::run_batch(&cfg, &[spec]);
         assert_eq!(
             crate::lanes::bits(&out[0].summary),
@@ -124,7 +124,7 @@ fn validation_dispersion_draws_match_their_distributions() {
     let cfg = config(&s);
     let n = 100_000;
     let draws: Vec<_> = (0..n)
-        .map(|id| draw_case(&s, &cfg, 2024, id, false).1)
+        .map(|id| draw_case(&s, &cfg, 2024, n, id, false).1)
         .collect();
     let check = |name: &str, xs: Vec<f64>, mean: f64, sd: f64| {
         let m = xs.iter().sum::<f64>() / n as f64;
@@ -244,9 +244,9 @@ fn invariance_dispersion_draws_per_parameter_streams() {
     let fn_s = scenario(&["guidance.mode=fnpag"]);
     let no_heading = scenario(&["dispersions.heading_distribution=none"]);
     for id in [0, 1, 77, 123_456] {
-        let a = draw_case(&base, &config(&base), 5, id, false).1;
-        let b = draw_case(&fn_s, &config(&fn_s), 5, id, false).1;
-        let c = draw_case(&no_heading, &config(&no_heading), 5, id, false).1;
+        let a = draw_case(&base, &config(&base), 5, 200_000, id, false).1;
+        let b = draw_case(&fn_s, &config(&fn_s), 5, 200_000, id, false).1;
+        let c = draw_case(&no_heading, &config(&no_heading), 5, 200_000, id, false).1;
         assert_eq!(a, b, "case {id}: law changed the draws");
         assert_eq!(
             a.flight_path_angle_deg.to_bits(),

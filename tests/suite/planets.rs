@@ -235,7 +235,7 @@ fn validation_profile_weights_are_normal_within_the_envelope() {
     let cfg = config(&s);
     let w: Vec<f64> = (0..4000)
         .map(|i| {
-            aerocap::campaign::draw_case(&s, &cfg, 7, i, false)
+            aerocap::campaign::draw_case(&s, &cfg, 7, 4000, i, false)
                 .1
                 .density_profile_weight
         })

@@ -112,7 +112,7 @@ fn validation_wind_scale_draws_are_normal_factors() {
     let cfg = config(&s);
     let draws: Vec<(f64, f64)> = (0..4000)
         .map(|i| {
-            let (spec, d) = aerocap::campaign::draw_case(&s, &cfg, 11, i, false);
+            let (spec, d) = aerocap::campaign::draw_case(&s, &cfg, 11, 4000, i, false);
             (spec.wind_scale, d.wind_scale_factor)
         })
         .collect();
