@@ -279,7 +279,10 @@ pub fn write_feasibility(
         format!("{:?}", s.entry.frame).to_lowercase(),
     ));
     crate::output::write_parquet_atomic(&dir.join("feasibility.parquet"), cols, &md)?;
-    charts(dir, s, axes, pts)
+    let stems = charts(dir, s, axes, pts)?;
+    let text = super::feasibility_report::report(s, axes, pts, &stems, command_line);
+    crate::output::write_text_atomic(&dir.join("report.md"), &text)?;
+    Ok(stems)
 }
 
 /// The width charts of each charted ballistic coefficient; their file stems.

@@ -4,6 +4,7 @@
 pub mod bands;
 pub mod columns;
 pub mod feasibility;
+mod feasibility_report;
 pub mod grid;
 pub mod jobs;
 pub mod map;

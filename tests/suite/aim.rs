@@ -104,5 +104,19 @@ fn validation_aim_finds_the_guided_corridor_and_the_best_aim() {
         Some(r.recommended_fpa_deg)
     );
     assert!(dir.join("aim_success.svg").exists() && dir.join("aim_success.png").exists());
+    // report.md states the recommendation and every candidate of the run.
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(report.contains(&format!(
+        "recommended `entry.flight_path_angle_deg = {:.3}`: target match {:.2} %",
+        r.recommended_fpa_deg,
+        100.0 * r.recommended.target_match_rate
+    )));
+    for c in &r.candidates {
+        assert!(report.contains(&format!(
+            "| {:.3} | {:.2} % |",
+            c.flight_path_angle_deg,
+            100.0 * c.target_match_rate
+        )));
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -118,6 +118,20 @@ fn cli_feasibility_writes_its_table_and_charts() {
             "{name}"
         );
     }
+    // report.md counts the run's points and names the charts it wrote.
+    let with: usize = batches
+        .iter()
+        .map(|b| {
+            let c = b.column_by_name("theoretical_width_deg").unwrap();
+            c.len() - c.null_count()
+        })
+        .sum();
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(
+        report.contains(&format!("- 9 points, {with} with a theoretical corridor")),
+        "{report}"
+    );
+    assert!(report.contains("![feasibility_beta1025_g_load](feasibility_beta1025_g_load.svg)"));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -61,4 +61,20 @@ fn validation_sensitivity_ranks_the_known_driver_and_pairs_its_draws() {
     let (_, alone) = aerocap::sensitivity::campaign(&scenario(&only), 200, 7).unwrap();
     assert_eq!(r.one_at_a_time[0].alone, alone);
     assert_eq!(r.one_at_a_time[1].all_but, alone);
+    // report.md states the run's counts and one row per factor.
+    let dir = tmpdir("sensitivity-report");
+    aerocap::sensitivity::output::write(&dir, &s, &r).unwrap();
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(report.contains(&format!(
+        "All dispersions: {} of 200 cases match the target",
+        r.all.target_matches
+    )));
+    for f in &r.one_at_a_time {
+        assert!(report.contains(&format!(
+            "| {} | {:.2} % |",
+            f.factor,
+            100.0 * f.alone.target_match_rate
+        )));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
