@@ -125,6 +125,40 @@ fn sampled(
     sample_within(rng, d, truncation_sigmas, r)
 }
 
+/// The case's navigation errors into its spec, their magnitudes into its drawn inputs.
+fn with_navigation(
+    d: &DispersionsCfg,
+    seed: u64,
+    case_id: u64,
+    drawn: &mut Drawn,
+    spec: &mut CaseSpec,
+) {
+    let n = navigation(d, seed, case_id);
+    let norm = |x: [f64; 3]| (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+    drawn.nav_position_error_km = norm(n.position_error_km);
+    drawn.nav_velocity_error_m_s = norm(n.velocity_error_km_s) * 1e3;
+    drawn.accel_bias_m_s2 = norm(n.accel_bias_m_s2);
+    drawn.accel_scale = n.accel_scale;
+    spec.navigation = Some(n);
+}
+
+/// A normal input of sigma `sigma` drawn from its own stream and sampled in dimension `dim`
+/// (the density profile weight, the wind factor), inside `range`.
+fn normal_input(
+    sampler: &Sampler,
+    case_id: u64,
+    (stream, dim, sigma): (u64, usize, f64),
+    range: &PhysicalRange,
+) -> f64 {
+    let mut rng = CaseRng::new(sampler.seed(), case_id, stream);
+    let dist = Dist {
+        kind: DistributionKind::Normal,
+        sigma,
+        half_width: 0.0,
+    };
+    sampled(sampler, case_id, dim, &mut rng, (dist, 0.0), range)
+}
+
 /// [`draw_case`] with the campaign's sampler and the scenario's bank program given (shared
 /// by a part's cases).
 pub fn draw_case_flying(
@@ -190,60 +224,33 @@ pub fn draw_case_flying(
         });
     }
     if d.density_profile_sigma > 0.0 {
-        let mut rng = CaseRng::new(seed, case_id, STREAM_DENSITY_PROFILE);
         let range = PhysicalRange {
             nominal: 0.0,
             lo: -1.0 - 1e-12,
             hi: 1.0 + 1e-12,
             what: "the profile weight in [-1, 1]",
         };
-        let dist = Dist {
-            kind: DistributionKind::Normal,
-            sigma: d.density_profile_sigma,
-            half_width: 0.0,
-        };
-        drawn.density_profile_weight = sampled(
-            sampler,
-            case_id,
+        let input = (
+            STREAM_DENSITY_PROFILE,
             DIM_PROFILE_WEIGHT,
-            &mut rng,
-            (dist, 0.0),
-            &range,
+            d.density_profile_sigma,
         );
+        drawn.density_profile_weight = normal_input(sampler, case_id, input, &range);
         spec.density_profile_weight = drawn.density_profile_weight;
     }
     if d.wind_scale_sigma > 0.0 {
-        let mut rng = CaseRng::new(seed, case_id, STREAM_WIND_SCALE);
         let range = PhysicalRange {
             nominal: 1.0,
             lo: 0.0,
             hi: f64::INFINITY,
             what: "the wind factor 1 + draw above 0",
         };
-        let dist = Dist {
-            kind: DistributionKind::Normal,
-            sigma: d.wind_scale_sigma,
-            half_width: 0.0,
-        };
-        drawn.wind_scale_factor = 1.0
-            + sampled(
-                sampler,
-                case_id,
-                DIM_WIND_SCALE,
-                &mut rng,
-                (dist, 0.0),
-                &range,
-            );
+        let input = (STREAM_WIND_SCALE, DIM_WIND_SCALE, d.wind_scale_sigma);
+        drawn.wind_scale_factor = 1.0 + normal_input(sampler, case_id, input, &range);
         spec.wind_scale = s.atmosphere.wind_scale * drawn.wind_scale_factor;
     }
     if d.navigation_dispersed() {
-        let n = navigation(d, seed, case_id);
-        let norm = |x: [f64; 3]| (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
-        drawn.nav_position_error_km = norm(n.position_error_km);
-        drawn.nav_velocity_error_m_s = norm(n.velocity_error_km_s) * 1e3;
-        drawn.accel_bias_m_s2 = norm(n.accel_bias_m_s2);
-        drawn.accel_scale = n.accel_scale;
-        spec.navigation = Some(n);
+        with_navigation(d, seed, case_id, &mut drawn, &mut spec);
     }
     (spec, drawn)
 }
