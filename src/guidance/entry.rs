@@ -73,4 +73,6 @@ pub struct LawEntry {
     pub reserve: Option<ReserveSpec>,
     /// What `aerocap tune` searches.
     pub tunable: &'static [Tunable],
+    /// The key of the law's guidance pass period, s (its estimator measures once a pass).
+    pub estimator_period_key: &'static str,
 }

@@ -4,7 +4,7 @@
 //! (`crate::setup`) fills both; the laws' `derive` functions only compute.
 
 use crate::scenario::Scenario;
-use aerocap_kernels::{AtmosphereModel, DensityModel};
+use aerocap_kernels::{AtmosphereModel, DensityModel, G0_M_S2};
 
 /// Facts about one scenario's nominal entry.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,6 +35,17 @@ pub struct Side<'a> {
 pub struct DeriveInputs<'a> {
     pub flown: Side<'a>,
     pub reference: Side<'a>,
+    /// The flown law's estimator cadence and guidance start (its table as written).
+    pub estimator: EstimatorCadence,
+}
+
+/// How often the law's estimator measures and from which load its estimate steers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EstimatorCadence {
+    /// Seconds between the estimator's measurements (the law's guidance pass), s.
+    pub period_s: f64,
+    /// The sensed load from which the law commands, g.
+    pub guidance_min_g_load: f64,
 }
 
 /// Altitudes are solved to this, km (rules round their results to it).
@@ -136,7 +147,7 @@ pub const DENSITY_NOISE_LENGTH_FLOOR_KM: f64 = 100.0;
 /// from the envelope (3 sigma_w of the profile weight times the mean absolute gradient of the
 /// envelope's log-ratios over the pass altitudes, from the pull-up to six scale heights
 /// above it; 0 without an envelope: no fit), its noise from the Gauss-Markov set.
-pub fn density_fit(f: &Side) -> Vec<(&'static str, f64, String)> {
+pub fn density_fit(f: &Side, cadence: &EstimatorCadence) -> Vec<(&'static str, f64, String)> {
     let s = f.scenario;
     let d = &s.dispersions;
     let atm = f.atmosphere;
@@ -160,7 +171,14 @@ pub fn density_fit(f: &Side) -> Vec<(&'static str, f64, String)> {
         grad = 3.0 * sigma_w * sum / (2 * n) as f64;
     }
     let gm = d.density_gm_sigma > 0.0;
+    let (noise, length_km) = if gm {
+        (d.density_gm_sigma, d.density_gm_correlation_length_km)
+    } else {
+        (DENSITY_NOISE_FLOOR, DENSITY_NOISE_LENGTH_FLOOR_KM)
+    };
+    let (gain, gain_why) = density_filter_gain(f, cadence, noise, length_km);
     vec![
+        ("density_filter_gain", gain, gain_why),
         (
             "density_gradient_sigma_per_km",
             grad,
@@ -172,11 +190,7 @@ pub fn density_fit(f: &Side) -> Vec<(&'static str, f64, String)> {
         ),
         (
             "density_noise_sigma",
-            if gm {
-                d.density_gm_sigma
-            } else {
-                DENSITY_NOISE_FLOOR
-            },
+            noise,
             if gm {
                 "dispersions.density_gm_sigma".to_string()
             } else {
@@ -185,11 +199,7 @@ pub fn density_fit(f: &Side) -> Vec<(&'static str, f64, String)> {
         ),
         (
             "density_noise_length_km",
-            if gm {
-                d.density_gm_correlation_length_km
-            } else {
-                DENSITY_NOISE_LENGTH_FLOOR_KM
-            },
+            length_km,
             if gm {
                 "dispersions.density_gm_correlation_length_km".to_string()
             } else {
@@ -197,6 +207,51 @@ pub fn density_fit(f: &Side) -> Vec<(&'static str, f64, String)> {
             },
         ),
     ]
+}
+
+/// The density factor's filter gain k (x += k (measurement - x) at each of the estimator's
+/// measurements): the steady-state gain of a Kalman filter of the factor. The factor the
+/// truth flies moves with the along-path perturbation (`noise`, correlation length
+/// `length_km`), modelled as a random walk whose step over one measurement period is that
+/// perturbation's change over the path flown meanwhile at the entry speed: q = 2 noise^2 (1 -
+/// exp(-V dt / L)). The measurement's own noise is the accelerometer's white noise (velocity
+/// random walk N over the truth step h: N / sqrt(h)) over the drag at the load guidance
+/// starts from (where it is largest): r = (N / sqrt(h) / D)^2. Then P- = (q + sqrt(q^2 + 4 q
+/// r)) / 2 and k = P- / (P- + r): without navigation noise k = 1, the measured factor itself
+/// (the perturbation is real density the truth flies, not noise to smooth).
+pub fn density_filter_gain(
+    f: &Side,
+    cadence: &EstimatorCadence,
+    noise: f64,
+    length_km: f64,
+) -> (f64, String) {
+    let s = f.scenario;
+    let vrw = s.dispersions.velocity_random_walk_m_s_sqrt_s;
+    let sigma_a_m_s2 = vrw / s.sim.step_s.sqrt();
+    let drag_m_s2 = cadence.guidance_min_g_load * G0_M_S2;
+    let path_km = f.facts.entry_relative_speed_km_s * cadence.period_s;
+    let q = 2.0 * noise * noise * (1.0 - (-path_km / length_km).exp());
+    let r = (sigma_a_m_s2 / drag_m_s2).powi(2);
+    let k = steady_state_gain(q, r);
+    let why = if r > 0.0 {
+        format!(
+            "steady-state Kalman gain of a random-walk factor: step variance q = {q:.3e} (2 x {noise}^2 x (1 - exp(-{path_km:.1} km / {length_km} km)), the perturbation's change over one {}-s period at the entry speed), measurement variance r = {r:.3e} (({vrw} m/s/sqrt(s) / sqrt({} s)) / ({} g x g0))^2)",
+            cadence.period_s, s.sim.step_s, cadence.guidance_min_g_load
+        )
+    } else {
+        "1: no accelerometer noise dispersed (dispersions.velocity_random_walk_m_s_sqrt_s = 0), the measured factor is exact; the steady-state Kalman gain of a random walk measured without noise".to_string()
+    };
+    (k, why)
+}
+
+/// The steady-state gain of a scalar random walk of step variance `q` measured with noise of
+/// variance `r` (1 without measurement noise).
+pub fn steady_state_gain(q: f64, r: f64) -> f64 {
+    if r <= 0.0 {
+        return 1.0;
+    }
+    let p_prior = 0.5 * (q + (q * q + 4.0 * q * r).sqrt());
+    p_prior / (p_prior + r)
 }
 
 /// The predictor's fixed steps from the tuned reference's (`reference`: its `step_s`,
@@ -270,4 +325,31 @@ pub fn predictor_steps(
             ),
         ),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::steady_state_gain;
+
+    /// The closed form against the Riccati recursion it solves (P- = P + q, k = P- / (P- +
+    /// r), P = (1 - k) P-), iterated from a diffuse prior to convergence: an independent
+    /// formulation; and its limits, k -> 1 as r -> 0, k -> sqrt(q / r) for q << r.
+    #[test]
+    fn validation_density_gain_is_the_riccati_fixed_point() {
+        for (q, r) in [(1e-4, 1e-6), (5.7e-5, 1e-5), (1e-6, 1e-2), (2e-3, 2e-3)] {
+            let mut p = 1.0;
+            let mut k = 0.0;
+            for _ in 0..100_000 {
+                let prior = p + q;
+                k = prior / (prior + r);
+                p = (1.0 - k) * prior;
+            }
+            let closed = steady_state_gain(q, r);
+            assert!((closed - k).abs() < 1e-12, "q {q} r {r}: {closed} vs {k}");
+        }
+        assert_eq!(steady_state_gain(1e-4, 0.0), 1.0);
+        let (q, r) = (1e-8, 1e-2);
+        let k = steady_state_gain(q, r);
+        assert!((k / (q / r).sqrt() - 1.0).abs() < 1e-3, "{k}");
+    }
 }

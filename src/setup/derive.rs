@@ -10,7 +10,13 @@ use crate::frames::entry_state;
 use crate::guidance::derived::{Derived, AUTO};
 use crate::guidance::law::GuidanceLaw;
 use crate::guidance::registry::{self, LawContext, LawEntry};
-use crate::guidance::similarity::{DeriveInputs, NominalFacts, Side};
+use crate::guidance::similarity::{DeriveInputs, EstimatorCadence, NominalFacts, Side};
+
+/// A law table without `guidance_min_g_load` (every shipped law has one): the laws' data
+/// files' 0.1 g.
+const GUIDANCE_MIN_G_LOAD_FALLBACK: f64 = 0.1;
+/// ... without its guidance pass period: the laws' data files' 1 Hz, s.
+const ESTIMATOR_PERIOD_FALLBACK_S: f64 = 1.0;
 use crate::orbit::Elements;
 use crate::scenario::{Scenario, ScenarioError};
 use glam::DVec3;
@@ -126,10 +132,16 @@ fn derive_all(
     // The law's lift-up limit (the same for every value of its "auto" keys) and the load
     // its guidance starts at.
     let lift_up = build(entry, s, cfg, table, None)?.bank_limits_rad().0;
-    let g_start = table
-        .get("guidance_min_g_load")
-        .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
-        .unwrap_or(0.1);
+    let number = |key: &str| {
+        table
+            .get(key)
+            .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+    };
+    let g_start = number("guidance_min_g_load").unwrap_or(GUIDANCE_MIN_G_LOAD_FALLBACK);
+    let estimator = EstimatorCadence {
+        period_s: number(entry.estimator_period_key).unwrap_or(ESTIMATOR_PERIOD_FALLBACK_S),
+        guidance_min_g_load: g_start,
+    };
     let reference = Scenario::default_thesis();
     let ref_cfg = RunConfig {
         max_time_s: cfg.max_time_s,
@@ -146,6 +158,7 @@ fn derive_all(
             atmosphere: &ref_cfg.atmosphere,
             facts: facts(&reference, &ref_cfg, lift_up, g_start),
         },
+        estimator,
     };
     let mut derived = (entry.derive)(&inputs);
     derived.values.retain(|k, _| is_auto(table, k));

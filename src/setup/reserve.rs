@@ -17,7 +17,8 @@
 //! the switch). The plan bank is the one closest to the limit the plan approaches
 //! (`ReserveSpec::side`) for which every stress case still matches the target: candidates are
 //! scanned from the far end of `ReserveSpec::range_deg` in [`SCAN_STEP_DEG`] steps up to the
-//! first that fails, and the plan bank is [`EDGE_BACKOFF_DEG`] back from the last that passed.
+//! first that fails, and the plan bank is [`EDGE_BACKOFF_DEG`] back from the last that passed
+//! (no further back than the first bank of that passing run).
 
 use super::case_from_scenario;
 use super::derive::build;
@@ -385,6 +386,8 @@ pub fn search(
     let c = |x: f64| check(entry, s, cfg, table, derived, spec, x);
     let n = ((near - far).abs() / SCAN_STEP_DEG).round() as usize;
     let mut last_pass: Option<(f64, Verdict)> = None;
+    // The first bank of the run of passing banks that `last_pass` ends.
+    let mut run_start: Option<f64> = None;
     let mut best: Option<(f64, Verdict)> = None;
     let mut first_fail: Option<(f64, Verdict)> = None;
     for k in 0..=n {
@@ -397,6 +400,7 @@ pub fn search(
             best = Some((x, v.clone()));
         }
         if v.passes() && first_fail.is_none() {
+            run_start.get_or_insert(x);
             last_pass = Some((x, v));
         } else if last_pass.is_some() {
             first_fail = Some((x, v));
@@ -424,14 +428,23 @@ pub fn search(
         );
         return Ok((good, text, good_v));
     };
-    // Back from the last bank that passed before the first that failed.
-    let x = (good - towards * EDGE_BACKOFF_DEG).clamp(a.min(b), a.max(b));
-    // The bank backed off to passed the scan (it lies between the far end and `good`).
+    // Back from the last bank that passed before the first that failed, but not out of the
+    // run of passing banks it ends (the banks before a run that starts past the far end
+    // failed a stress case: a margin is taken inside what passed, never into what failed).
+    let start = run_start.unwrap_or(good);
+    let x = (good - towards * EDGE_BACKOFF_DEG).clamp(start.min(good), start.max(good));
+    // The bank backed off to passed the scan (it lies in the passing run).
     let verdict = good_v.clone();
+    let back = (x - good).abs();
+    let within = if back < EDGE_BACKOFF_DEG {
+        format!(" (not {EDGE_BACKOFF_DEG}: the passing run starts at {start} deg)")
+    } else {
+        String::new()
+    };
     Ok((
         x,
         format!(
-            "{EDGE_BACKOFF_DEG} deg back from {good} deg, the last bank of the scan from {far} deg at which all {} stress cases match (nominal switch at {:.0} s; {bad} deg misses: {})",
+            "{back} deg back from {good} deg{within}, the last bank of the scan from {far} deg at which all {} stress cases match (nominal switch at {:.0} s; {bad} deg misses: {})",
             good_v.cases,
             good_v.switch_s.unwrap_or(f64::NAN),
             bad_v.first_miss.unwrap_or_default()

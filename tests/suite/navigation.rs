@@ -34,7 +34,7 @@ fn regression_navigation_errors_degrade_targeting_and_vanish_when_off() {
     // Velocity knowledge of 5 m/s (1 sigma per axis) and a 5e-3 m/s^2 bias: the navigated
     // energy is off by v dv ~ 0.03 km^2/s^2, which PredGuid converts into an apoapsis error
     // of the order of the 500 km orbit's d(ra)/dE ~ 2 a^2/mu ~ 600 km per km^2/s^2, i.e. tens
-    // of km: the spread must show it (measured: p1 / p99 -51.0 / +57.8 km, 60 of 64 matches).
+    // of km: the spread must show it (measured: p1 / p99 -49.9 / +55.4 km, 61 of 64 matches).
     let nav = campaign(&[
         "dispersions.nav_velocity_sigma_m_s=5",
         "dispersions.accel_bias_sigma_m_s2=5e-3",
@@ -43,12 +43,14 @@ fn regression_navigation_errors_degrade_targeting_and_vanish_when_off() {
     let q = &nav.apoapsis_error_km;
     let (p1, p50, p99) = (q.p1.unwrap(), q.p50.unwrap(), q.p99.unwrap());
     println!(
-        "navigation errors: target match {} / 64, apoapsis error p1 / p50 / p99 {:.1} / {:.1} / {:.1} km (perfect: {:.2} km)",
+        "navigation errors: target match {} / 64, apoapsis error p1 / p50 / p99 {:?} / {:.1} / {:?} km (perfect: {:.2} km)",
         nav.target_matches, p1, p50, p99, p.p50.unwrap()
     );
     assert!(p99 - p1 > 5.0, "no visible effect");
     // Pinned (this engine's numbers, seed 11): any change to the navigation model shows.
-    assert_eq!(nav.target_matches, 60);
-    assert!(rel(p1, -51.01270467478141) < 1e-9, "{p1}");
-    assert!(rel(p99, 57.80927538127764) < 1e-9, "{p99}");
+    // Re-pinned when the density factor's gain became its Kalman rule's (0.966 with this
+    // velocity random walk; 0.1 before: 60 matches, -51.0 / +57.8 km).
+    assert_eq!(nav.target_matches, 61);
+    assert!(rel(p1, -49.924384696870945) < 1e-9, "{p1}");
+    assert!(rel(p99, 55.43756872344425) < 1e-9, "{p99}");
 }

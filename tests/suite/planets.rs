@@ -51,7 +51,10 @@ fn validation_venus_atmosphere_is_the_venus_gram_table() {
 /// heat flux W/cm^2, peak g). Re-pinned (issue 21) with the derived guidance constants (the
 /// setup layer: plan banks from stress cases, two scan steps back from their edge; the
 /// predictive lateral logic), the aim at each corridor's centre, and Uranus's new entry at
-/// 28 km/s; again with the predictor's actuator step scaled by V / H.
+/// 28 km/s; again with the predictor's actuator step scaled by V / H; again with the density
+/// factor's filter gain from its Kalman rule (1 without navigation noise: where the factor
+/// changes along the nominal pass, on an envelope's gradient or the oblate altitude, the
+/// estimate follows it without the 10 s lag of the former 0.1).
 fn reference_case(name: &str, text: &str, pinned: (f64, f64, f64)) {
     let s = parse_with_overrides(Some(text), &[]).unwrap();
     let out = run(&s, false).summary;
@@ -109,7 +112,7 @@ fn regression_earth_reference_case_captures_with_fnpag() {
     reference_case(
         "Earth",
         EARTH,
-        (498.77585555049427, 115.12113739257221, 1.7066325599585432),
+        (499.0357694670556, 115.12113739257221, 1.7064722113566289),
     );
 }
 
@@ -131,7 +134,7 @@ fn regression_uranus_reference_case_captures_with_fnpag() {
     reference_case(
         "Uranus",
         URANUS,
-        (500004.5237591219, 773.0453441783079, 5.319370573623757),
+        (499874.7698266939, 786.8880566215921, 5.9585996618191075),
     );
 }
 
@@ -140,7 +143,7 @@ fn regression_neptune_reference_case_captures_with_fnpag() {
     reference_case(
         "Neptune",
         NEPTUNE,
-        (430074.7731839707, 1343.0238313197347, 7.516389270505594),
+        (430074.7721841262, 1343.0238313197347, 7.516389270505594),
     );
 }
 

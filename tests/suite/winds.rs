@@ -96,8 +96,10 @@ fn regression_predguid_captures_in_a_zonal_wind() {
     assert!(rel(a, PINNED_WIND_APOAPSIS_KM) < 1e-9, "{a}");
 }
 // Re-pinned when the predictor's steps began to follow V / H (the wind moves the
-// full-lift-up pull-up, and with it the derived step slightly below the thesis's 4 s).
-const PINNED_WIND_APOAPSIS_KM: f64 = 498.1474362529757;
+// full-lift-up pull-up, and with it the derived step slightly below the thesis's 4 s); again
+// when the density factor's gain became its Kalman rule's 1 (the wind's change of the
+// relative speed moves the measured factor along the pass, which the estimate now follows).
+const PINNED_WIND_APOAPSIS_KM: f64 = 498.0569702029511;
 
 #[test]
 fn validation_wind_scale_draws_are_normal_factors() {

@@ -9,7 +9,11 @@ use crate::scenario::{from_table, ScenarioError};
 use serde::de::DeserializeOwned;
 
 /// The estimator's "auto" keys without a derivation (a scenario only checked, not flown):
-/// no altitude gradient fitted, 1/km.
+/// the density factor's filter gain, what its rule gives without navigation noise
+/// (`crate::guidance::similarity::density_filter_gain`: the measurement is exact, the
+/// filter takes it whole).
+pub const DENSITY_FILTER_GAIN_FALLBACK: f64 = 1.0;
+/// ... no altitude gradient fitted, 1/km.
 pub const DENSITY_GRADIENT_SIGMA_FALLBACK_PER_KM: f64 = 0.0;
 /// ... the noise the fit weighs by: the default scenario's Gauss-Markov sigma
 /// (`dispersions.density_gm_sigma`, data/scenarios/default.toml), what its rule derives there.
@@ -44,7 +48,7 @@ pub fn check_bank_limits(prefix: &str, min_deg: f64, max_deg: f64) -> Result<(),
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EstimatorKeys {
     pub estimation_min_g_load: f64,
-    pub density_filter_gain: f64,
+    pub density_filter_gain: Auto,
     pub lift_to_drag_filter_gain: f64,
     pub density_gradient_sigma_per_km: Auto,
     pub density_noise_sigma: Auto,
@@ -56,7 +60,12 @@ impl EstimatorKeys {
     pub fn gains(&self, derived: Option<&Derived>, planet_radius_km: f64) -> EstimatorGains {
         EstimatorGains {
             min_g_load: self.estimation_min_g_load,
-            density_gain: self.density_filter_gain,
+            density_gain: resolve(
+                self.density_filter_gain,
+                "density_filter_gain",
+                derived,
+                DENSITY_FILTER_GAIN_FALLBACK,
+            ),
             lift_to_drag_gain: self.lift_to_drag_filter_gain,
             density_gradient_sigma_per_km: resolve(
                 self.density_gradient_sigma_per_km,

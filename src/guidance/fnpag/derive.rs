@@ -26,7 +26,7 @@ pub fn derive(inp: &DeriveInputs) -> Derived {
             reference::MISS_TOLERANCE_KM
         ),
     );
-    for (k, v, why) in density_fit(f) {
+    for (k, v, why) in density_fit(f, &inp.estimator) {
         d.insert(k, v, why);
     }
     for (k, v, why) in predictor_steps(inp, &reference::PREDICTOR) {

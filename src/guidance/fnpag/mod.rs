@@ -42,6 +42,7 @@ pub const LAW: LawEntry = LawEntry {
     build,
     derive: derive::derive,
     tunable: TUNABLE,
+    estimator_period_key: "guidance_period_s",
     reserve: Some(ReserveSpec {
         key: "sigma_d_deg",
         side: ReserveSide::LiftDown,

@@ -51,7 +51,7 @@ struct Table {
     switch_solve_fraction: f64,
     estimation_min_g_load: f64,
     guidance_min_g_load: f64,
-    density_filter_gain: f64,
+    density_filter_gain: Auto,
     lift_to_drag_filter_gain: f64,
     density_gradient_sigma_per_km: Auto,
     density_noise_sigma: Auto,

@@ -107,7 +107,7 @@ pub fn derive(inp: &DeriveInputs) -> Derived {
         f.scenario.target.apoapsis_tolerance_km,
         "target.apoapsis_tolerance_km (the thesis's 50 km is its target band)",
     );
-    for (k, v, why) in density_fit(f) {
+    for (k, v, why) in density_fit(f, &inp.estimator) {
         d.insert(k, v, why);
     }
     let tail = f.facts.tail_apoapsis_km.unwrap_or(0.0);

@@ -56,6 +56,7 @@ pub const LAW: LawEntry = LawEntry {
     build,
     derive: derive::derive,
     tunable: TUNABLE,
+    estimator_period_key: "command_period_s",
     reserve: Some(ReserveSpec {
         key: "phase_check_bank_deg",
         side: ReserveSide::LiftUp,

@@ -67,7 +67,7 @@ struct Table {
     estimation_min_g_load: f64,
     guidance_min_g_load: f64,
     command_to_exit: Auto,
-    density_filter_gain: f64,
+    density_filter_gain: Auto,
     lift_to_drag_filter_gain: f64,
     density_gradient_sigma_per_km: Auto,
     density_noise_sigma: Auto,
