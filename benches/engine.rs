@@ -134,7 +134,7 @@ fn guidance(c: &mut Criterion) {
         floor_altitude_km: pg.predictor.floor_altitude_km,
         adaptive: None,
         tiers: StepTiers::NONE, // the fixed step everywhere
-        coast: aerocap::scenario::CoastKind::Zonal,
+        coast: aerocap::engine::Coast::Zonal,
         coast_steps: aerocap::kernels::coast::PREDICTOR_COAST_STEPS,
     };
     let (r, v, speed) = targeting_state(&s);
@@ -162,7 +162,7 @@ fn guidance(c: &mut Criterion) {
     });
     // The coast to the real apoapsis (sim.coast = "zonal") against the exit's two-body orbit.
     let two_body = PredictorSettings {
-        coast: aerocap::scenario::CoastKind::TwoBody,
+        coast: aerocap::engine::Coast::TwoBody,
         coast_steps: aerocap::kernels::coast::PREDICTOR_COAST_STEPS,
         ..settings
     };

@@ -77,14 +77,20 @@ pub fn thesis_inputs(s: &Scenario) -> bool {
 /// The comparison is the thesis's Mars insertion: its `[budget]` keys (the arrival
 /// v-infinity `mars_v_infinity_km_s`, the thesis's exit orbit) are Mars values, so another
 /// planet is refused with the reason rather than budgeted from Mars numbers.
-pub fn check_planet(s: &Scenario) -> Result<(), String> {
+pub fn check_planet(s: &Scenario) -> Result<(), NotMarsError> {
     if s.planet.name == "mars" {
         return Ok(());
     }
-    Err(format!(
-        "planet.name = \"{}\": the propulsive comparison (thesis 4.6-4.7) is a Mars insertion; its [budget] keys (mars_v_infinity_km_s, the thesis's exit orbit exit_apoapsis_altitude_km / exit_apoapsis_speed_km_s) are Mars values, not computed for another planet",
-        s.planet.name
-    ))
+    Err(NotMarsError {
+        planet: s.planet.name.clone(),
+    })
+}
+
+/// The budget asked of a planet other than Mars (`planet.name`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("planet.name = \"{planet}\": the propulsive comparison (thesis 4.6-4.7) is a Mars insertion; its [budget] keys (mars_v_infinity_km_s, the thesis's exit orbit exit_apoapsis_altitude_km / exit_apoapsis_speed_km_s) are Mars values, not computed for another planet")]
+pub struct NotMarsError {
+    pub planet: String,
 }
 
 pub fn budget(s: &Scenario) -> Budget {

@@ -33,16 +33,23 @@ pub fn simulate_to(
     let (mut out, stats) = run_batch_with_stats(&cfg, std::slice::from_ref(&case));
     let o = out.remove(0);
     let rows = o.trajectory.as_ref().map_or(0, |t| t.total_rows());
-    if let Some(e) = o.trajectory.as_ref().and_then(|t| t.sink_error.clone()) {
-        return Err(SimulateError::Stream(e));
-    }
+    let failed = o.trajectory.as_ref().and_then(|t| t.sink_error.clone());
     if let Some(w) = writer {
         drop(case);
-        let w = std::sync::Arc::try_unwrap(w)
+        let mut w = std::sync::Arc::try_unwrap(w)
             .map_err(|_| SimulateError::Stream("trajectory writer still shared".into()))?
             .into_inner()
             .map_err(|_| SimulateError::Stream("trajectory writer poisoned".into()))?;
+        // The writer's own error, with its cause, where a write failed.
+        if let Some(e) = w.take_error() {
+            return Err(SimulateError::Output(e));
+        }
+        if let Some(e) = failed {
+            return Err(SimulateError::Stream(e));
+        }
         w.finish()?;
+    } else if let Some(e) = failed {
+        return Err(SimulateError::Stream(e));
     }
     Ok((o, stats, rows))
 }

@@ -21,6 +21,15 @@ use crate::planet::Planet;
 use crate::vec3::V3;
 use crate::F64v;
 
+/// How the orbit after exit is carried to its first apoapsis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Coast {
+    /// Numerically under the planet's zonal gravity (this module).
+    Zonal,
+    /// The two-body orbit of the exit state (the thesis's AECASIM reading).
+    TwoBody,
+}
+
 /// Steps over the half orbit for reported results (about 20 s each on a 500 km Mars capture
 /// orbit; within 2 m of an independent integration there, 70 m at 21,000 km).
 pub const COAST_STEPS: usize = 64;

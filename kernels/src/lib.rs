@@ -38,7 +38,7 @@ pub const G0_M_S2: f64 = 9.80665;
 
 pub use actuator::{BankLimits, BankState};
 pub use atmosphere::{
-    AirPoint, AtmosphereError, AtmosphereModel, Cospar, DensityModel, ExponentialBand,
+    AirPoint, AtmosphereError, AtmosphereModel, Cospar, CsvError, DensityModel, ExponentialBand,
     TabulatedAtmosphere, WindTable,
 };
 pub use eom::{Derivative, Diagnostics, Dynamics, LaneParams, State};

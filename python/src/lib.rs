@@ -66,7 +66,10 @@ fn with_metadata(b: RecordBatch, md: &[(String, String)]) -> PyResult<RecordBatc
 }
 
 fn batch(cols: Vec<Column>, md: &[(String, String)]) -> PyResult<RecordBatch> {
-    with_metadata(columns_to_batch(cols).map_err(PyRuntimeError::new_err)?, md)
+    with_metadata(
+        columns_to_batch(cols).map_err(|e| PyRuntimeError::new_err(e.to_string()))?,
+        md,
+    )
 }
 
 /// The effective scenario (defaults <- TOML <- overrides) as JSON.
@@ -160,7 +163,7 @@ impl Campaign {
 fn shard_of(py: Python<'_>, shard: Option<&str>) -> PyResult<Shard> {
     match shard {
         None => Ok(Shard::WHOLE),
-        Some(t) => Shard::parse(t).map_err(|m| scenario_error(py, m, "shard", Some(t))),
+        Some(t) => Shard::parse(t).map_err(|e| scenario_error(py, e.to_string(), "shard", Some(t))),
     }
 }
 

@@ -130,7 +130,7 @@ fn candidate(s: &Scenario, fpa: f64, o: &AimOptions) -> Result<Candidate, AimErr
 /// The guided corridor, the candidates' Monte Carlos and the recommended aim.
 pub fn aim(s: &Scenario, o: &AimOptions) -> Result<AimReport, AimError> {
     if !s.guidance.is_closed_loop() {
-        return Err(AimError::OpenLoop(s.guidance.mode.clone()));
+        return Err(AimError::OpenLoop(s.guidance.mode.to_string()));
     }
     if !(2..=101).contains(&o.candidates) {
         return Err(AimError::Candidates(o.candidates));

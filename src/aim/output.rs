@@ -10,7 +10,7 @@ use std::path::Path;
 /// Write `aim.json` and the success plot into `dir`.
 pub fn write(dir: &Path, s: &Scenario, r: &AimReport, law: &str) -> Result<(), CampaignError> {
     std::fs::create_dir_all(dir).map_err(|e| CampaignError::io(dir, e))?;
-    let json = serde_json::to_string_pretty(r).map_err(|e| CampaignError::Data(e.to_string()))?;
+    let json = serde_json::to_string_pretty(r)?;
     crate::output::write_text_atomic(&dir.join("aim.json"), &(json + "\n"))?;
     let pct = |x: f64| 100.0 * x;
     let (lo, hi) = r.candidates.iter().fold((100.0f64, 100.0f64), |(a, b), c| {

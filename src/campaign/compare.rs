@@ -9,7 +9,7 @@ use super::runner::read_summary;
 use super::stats::{McStats, Percentiles};
 use crate::output::read_f64_columns;
 use crate::plots::{line_plot, Series};
-use crate::scenario::Scenario;
+use crate::scenario::{GuidanceMode, Scenario};
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -48,8 +48,7 @@ fn per_case(dir: &Path) -> Result<Vec<(bool, f64, f64)>, CampaignError> {
     let cols = read_f64_columns(
         &dir.join("cases.parquet"),
         &["dv_total_m_s", "heat_load_kj_cm2"],
-    )
-    .map_err(CampaignError::Data)?;
+    )?;
     Ok(cols
         .captured
         .iter()
@@ -85,7 +84,7 @@ pub fn compare(
             )));
         }
         let mut sm = s.clone();
-        sm.guidance.mode = mode.clone();
+        sm.guidance.mode = GuidanceMode::from(mode.as_str());
         crate::setup::validate(&sm)?;
         scenarios.push(sm);
     }
@@ -209,7 +208,7 @@ fn cdf(mut v: Vec<f64>) -> Vec<(f64, f64)> {
 
 fn write_outputs(dir: &Path, r: &CompareReport, s: &Scenario) -> Result<(), CampaignError> {
     std::fs::create_dir_all(dir).map_err(|e| CampaignError::io(dir, e))?;
-    let json = serde_json::to_string_pretty(r).map_err(|e| CampaignError::Data(e.to_string()))?;
+    let json = serde_json::to_string_pretty(r)?;
     crate::output::write_text_atomic(&dir.join("compare.json"), &(json + "\n"))?;
     let mut md = format!(
         "# Guidance comparison\n\n{} cases, seed {}, the same dispersion draws for every law (scenario: L/D {}, beta {} kg/m^2, bank rate limit {} deg/s, target {} x {} km).\n\n",

@@ -22,10 +22,20 @@ pub enum CampaignError {
     Scenario(#[from] ScenarioError),
     #[error(transparent)]
     Store(#[from] StoreError),
-    #[error("{path}: {message}")]
-    Io { path: String, message: String },
+    /// A file of the campaign could not be read or written (the cause kept).
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
     #[error("{0}")]
     Data(String),
+    #[error("{0}")]
+    Arrow(#[from] arrow::error::ArrowError),
+    #[error(transparent)]
+    Output(#[from] crate::output::OutputError),
+    #[error("{0}")]
+    Json(#[from] serde_json::Error),
     #[error(transparent)]
     Plot(#[from] crate::plots::PlotError),
 }
@@ -81,16 +91,15 @@ impl CampaignError {
         }
     }
 
-    pub fn io(path: &std::path::Path, e: impl std::fmt::Display) -> CampaignError {
+    pub fn io(
+        path: &std::path::Path,
+        e: impl Into<Box<dyn std::error::Error + Send + Sync>>,
+    ) -> CampaignError {
         CampaignError::Io {
             path: path.display().to_string(),
-            message: e.to_string(),
+            source: e.into(),
         }
     }
+
 }
 
-impl From<crate::output::OutputError> for CampaignError {
-    fn from(e: crate::output::OutputError) -> Self {
-        CampaignError::Data(e.to_string())
-    }
-}

@@ -144,7 +144,7 @@ impl MemoryCampaign {
         let outs = part.fly_windows(&vec![false; ids.len()], &self.done, &mut |_, _| Ok(()))?;
         let sums: Vec<_> = outs.iter().map(|x| &x.summary).collect();
         cols.extend(crate::schema::summary_columns(&sums));
-        let batch = crate::output::columns_to_batch(cols).map_err(CampaignError::Data)?;
+        let batch = crate::output::columns_to_batch(cols)?;
         self.publisher.push(&batch)?;
         self.next_part += 1;
         Ok(b < self.n)

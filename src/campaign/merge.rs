@@ -205,8 +205,7 @@ fn interleave_cases(
             j += 1;
         }
         let refs: Vec<&RecordBatch> = pool.iter().collect();
-        let batch = interleave_record_batch(&refs, &indices)
-            .map_err(|e| CampaignError::Data(e.to_string()))?;
+        let batch = interleave_record_batch(&refs, &indices)?;
         out.push(&batch)?;
     }
     Ok(())
@@ -241,8 +240,7 @@ fn merge_histories(dirs: &[(PathBuf, Manifest)], out: &mut Publisher) -> Result<
     let refs: Vec<&RecordBatch> = pool.iter().collect();
     for chunk in keys.chunks(1 << 16) {
         let idx: Vec<(usize, usize)> = chunk.iter().map(|k| (k.1, k.2)).collect();
-        let b =
-            interleave_record_batch(&refs, &idx).map_err(|e| CampaignError::Data(e.to_string()))?;
+        let b = interleave_record_batch(&refs, &idx)?;
         out.push(&b)?;
     }
     Ok(())

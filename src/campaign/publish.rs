@@ -186,8 +186,7 @@ impl Publisher {
         let schema = self.schema(b);
         let b = b
             .clone()
-            .with_schema(schema.clone())
-            .map_err(|e| CampaignError::Data(e.to_string()))?;
+            .with_schema(schema.clone())?;
         if let Some(m) = self.memory.as_mut() {
             m.push(b);
             return Ok(());

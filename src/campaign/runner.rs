@@ -150,8 +150,13 @@ pub enum HistorySelection {
 }
 
 impl HistorySelection {
-    pub fn parse(s: &str) -> Result<HistorySelection, String> {
-        let bad = || format!("--histories = {s}: expected first:N or every:K with N, K >= 1");
+    pub fn parse(s: &str) -> Result<HistorySelection, CampaignError> {
+        let bad = || {
+            CampaignError::input(
+                "histories",
+                format!("--histories = {s}: expected first:N or every:K with N, K >= 1"),
+            )
+        };
         let (kind, n) = s.split_once(':').ok_or_else(bad)?;
         let n: u64 = n.parse().map_err(|_| bad())?;
         match kind {
@@ -186,20 +191,19 @@ pub struct Shard {
 impl Shard {
     pub const WHOLE: Shard = Shard { index: 0, count: 1 };
 
-    pub fn parse(s: &str) -> Result<Shard, String> {
-        let (k, m) = s
-            .split_once('/')
-            .ok_or(format!("--shard = {s}: expected K/M, e.g. 0/4"))?;
+    pub fn parse(s: &str) -> Result<Shard, CampaignError> {
+        let bad = |why: &str| CampaignError::input("shard", format!("--shard = {s}: {why}"));
+        let (k, m) = s.split_once('/').ok_or_else(|| bad("expected K/M, e.g. 0/4"))?;
         let k: u64 = k
             .trim()
             .parse()
-            .map_err(|_| format!("--shard = {s}: K must be an integer"))?;
+            .map_err(|_| bad("K must be an integer"))?;
         let m: u64 = m
             .trim()
             .parse()
-            .map_err(|_| format!("--shard = {s}: M must be an integer"))?;
+            .map_err(|_| bad("M must be an integer"))?;
         if m == 0 || k >= m {
-            return Err(format!("--shard = {s}: allowed 0 <= K < M"));
+            return Err(bad("allowed 0 <= K < M"));
         }
         Ok(Shard { index: k, count: m })
     }
@@ -340,7 +344,7 @@ fn fly_part(
     let mut hist = Publisher::new(&hp, part_md.to_vec(), 0, Box::new(|j| j), (0.0, 0.0), true);
     let outs = part.fly_windows(recorded, done, &mut |first, window| {
         if let Some(h) = history_columns(&ids[first..first + window.len()], window) {
-            hist.push(&crate::output::columns_to_batch(h).map_err(CampaignError::Data)?)?;
+            hist.push(&crate::output::columns_to_batch(h)?)?;
         }
         Ok(())
     })?;

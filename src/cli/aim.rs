@@ -13,7 +13,7 @@ pub fn aim(
     aerocap::corridor::check_tolerance("--tol-deg", o.tol_deg)?;
     let s = load(sc)?;
     let r = aerocap::aim::aim(&s, &o)?;
-    aerocap::aim::output::write(out, &s, &r, &s.guidance.mode)?;
+    aerocap::aim::output::write(out, &s, &r, s.guidance.mode.as_str())?;
     if report.json {
         return print_json(&r);
     }

@@ -5,7 +5,7 @@ use super::{command_line, load, print_json, CliResult};
 use aerocap::campaign::{self, CampaignReport, HistorySelection, McOptions, Shard, TableOptions};
 use std::path::{Path, PathBuf};
 
-fn histories(c: &CampaignArgs) -> Result<HistorySelection, String> {
+fn histories(c: &CampaignArgs) -> Result<HistorySelection, campaign::CampaignError> {
     c.histories
         .as_deref()
         .map(HistorySelection::parse)

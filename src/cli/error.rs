@@ -29,6 +29,8 @@ pub enum CliError {
     Aim(#[from] aerocap::aim::AimError),
     #[error(transparent)]
     Json(#[from] serde_json::Error),
+    #[error(transparent)]
+    Budget(#[from] aerocap::budget::NotMarsError),
     /// A flag or argument of the command line (the message names it).
     #[error("{0}")]
     Usage(String),
@@ -50,7 +52,9 @@ impl CliError {
     /// The setup error inside, when there is one.
     fn setup(&self) -> Option<&SetupError> {
         match self {
-            CliError::Setup(e) | CliError::Simulate(SimulateError::Config(e)) => Some(e),
+            CliError::Setup(e)
+            | CliError::Simulate(SimulateError::Config(e))
+            | CliError::Study(StudyError::Setup(e)) => Some(e),
             _ => None,
         }
     }
@@ -66,6 +70,7 @@ impl CliError {
             CliError::Tune(TuneError::Scenario(e)) => Some(e),
             CliError::Tune(TuneError::Campaign(CampaignError::Scenario(e))) => Some(e),
             CliError::Study(StudyError::Campaign(CampaignError::Scenario(e))) => Some(e),
+            CliError::Study(StudyError::Scenario(e)) => Some(e),
             CliError::Aim(aerocap::aim::AimError::Scenario(e)) => Some(e),
             _ => None,
         }
@@ -94,6 +99,8 @@ impl CliError {
         }
         match self {
             CliError::Study(StudyError::Io { path, .. }) => Some(path.clone()),
+            CliError::Study(StudyError::Unsupported { field, .. }) => Some(field.to_string()),
+            CliError::Budget(_) => Some("planet.name".to_string()),
             _ => None,
         }
     }
@@ -105,6 +112,12 @@ impl CliError {
         }
         if let Some(e) = self.setup() {
             return e.value();
+        }
+        if let CliError::Study(StudyError::Unsupported { value, .. }) = self {
+            return Some(value.clone());
+        }
+        if let CliError::Budget(e) = self {
+            return Some(format!("\"{}\"", e.planet));
         }
         self.campaign().and_then(CampaignError::value)
     }

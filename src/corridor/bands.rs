@@ -11,7 +11,7 @@
 
 use super::grid::GridPoint;
 use crate::engine::{run_batch, Outcome, RunConfig, Summary};
-use crate::scenario::{Scenario, ScenarioError, MODE_CONSTANT_BANK};
+use crate::scenario::{GuidanceMode, Scenario, ScenarioError};
 use crate::simulate::case_from_scenario;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -142,7 +142,7 @@ pub(crate) struct OpenLoop {
 impl OpenLoop {
     pub(crate) fn new(s: &Scenario) -> Result<OpenLoop, ScenarioError> {
         let mut base = s.clone();
-        base.guidance.mode = MODE_CONSTANT_BANK.to_string();
+        base.guidance.mode = GuidanceMode::ConstantBank;
         let cfg = crate::setup::run_config(&base)
             .map_err(|e| ScenarioError::range("atmosphere", e.to_string(), "a loadable model"))?;
         Ok(OpenLoop { base, cfg })

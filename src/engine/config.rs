@@ -3,11 +3,11 @@
 
 use crate::guidance::derived::Derived;
 use crate::guidance::law::GuidanceLaw;
-use crate::scenario::{CoastKind, Target, TargetPlaneKind};
 use aerocap_kernels::{AtmosphereModel, BankLimits, HeatingModel, Planet, WindTable};
 use glam::DVec3;
 use std::sync::Arc;
 
+pub use aerocap_kernels::coast::Coast;
 pub use aerocap_kernels::G0_M_S2;
 
 /// The plane the final orbit should lie in (thesis eq. 4.7's n_dp).
@@ -20,17 +20,12 @@ pub enum TargetPlane {
 }
 
 impl TargetPlane {
-    /// Inclination i and node Omega give n = (sin i sin Omega, -sin i cos Omega, cos i)
-    /// (Vallado, eq. 2-85 orientation of the angular momentum).
-    pub fn from_target(t: &Target) -> TargetPlane {
-        match t.plane {
-            TargetPlaneKind::Entry => TargetPlane::Entry,
-            TargetPlaneKind::Inclination => {
-                let (si, ci) = t.inclination_deg.to_radians().sin_cos();
-                let (so, co) = t.node_deg.to_radians().sin_cos();
-                TargetPlane::Fixed(DVec3::new(si * so, -si * co, ci))
-            }
-        }
+    /// The plane of inclination i and node Omega, deg: n = (sin i sin Omega, -sin i cos
+    /// Omega, cos i) (Vallado, eq. 2-85 orientation of the angular momentum).
+    pub fn fixed(inclination_deg: f64, node_deg: f64) -> TargetPlane {
+        let (si, ci) = inclination_deg.to_radians().sin_cos();
+        let (so, co) = node_deg.to_radians().sin_cos();
+        TargetPlane::Fixed(DVec3::new(si * so, -si * co, ci))
     }
 
     /// The unit normal for a case entering at (r0, v0).
@@ -60,7 +55,7 @@ pub struct RunConfig {
     pub target_periapsis_altitude_km: f64,
     pub apoapsis_tolerance_km: f64,
     pub target_plane: TargetPlane,
-    pub coast: CoastKind,
+    pub coast: Coast,
     pub max_g_load: f64,
     pub max_heat_flux_w_cm2: f64,
     pub max_heat_load_kj_cm2: f64,

@@ -25,9 +25,9 @@ mod summary;
 pub use batch::{run_batch, run_batch_observed, run_batch_with_stats, BatchStats};
 pub use case::{BankProgram, CaseSpec, DensityStep, GaussMarkov, NavigationErrors};
 pub use chunk::GROUPS_PER_CHUNK;
-pub use config::{RunConfig, TargetPlane, G0_M_S2};
+pub use config::{Coast, RunConfig, TargetPlane, G0_M_S2};
 pub use diagnostics::{CaseDiagnostics, FailureSignature};
-pub use record::{RowSink, SinkHandle, Trajectory, TrajectoryRow, STREAM_ROWS};
+pub use record::{RowSink, SinkError, SinkHandle, Trajectory, TrajectoryRow, STREAM_ROWS};
 pub use summary::{LaneStatus, Outcome, Summary};
 
 /// What the engine returns for one case.

@@ -41,9 +41,12 @@ pub struct TrajectoryRow {
     pub vz_km_s: f64,
 }
 
+/// Why a row sink refused rows (the sink's own error, boxed).
+pub type SinkError = Box<dyn std::error::Error + Send + Sync>;
+
 /// Where a streamed trajectory's rows go (a Parquet writer, in row groups).
 pub trait RowSink: Send {
-    fn write(&mut self, rows: &[TrajectoryRow]) -> Result<(), String>;
+    fn write(&mut self, rows: &[TrajectoryRow]) -> Result<(), SinkError>;
 }
 
 /// A shared row sink; two handles are equal when they are the same sink.
@@ -75,7 +78,8 @@ pub struct Trajectory {
     sink: Option<SinkHandle>,
     /// Rows already handed to the sink.
     pub streamed_rows: u64,
-    /// The first sink error (the rows after it are dropped).
+    /// The first sink error's message (the rows after it are dropped; the sink keeps the
+    /// error itself: `crate::output::TrajectoryWriter::take_error`).
     pub sink_error: Option<String>,
 }
 
@@ -128,11 +132,10 @@ impl Trajectory {
             return;
         }
         if self.sink_error.is_none() {
-            let r = sink
-                .0
-                .lock()
-                .map_err(|_| "trajectory sink poisoned".to_string())
-                .and_then(|mut s| s.write(&self.rows));
+            let r = match sink.0.lock() {
+                Ok(mut s) => s.write(&self.rows).map_err(|e| e.to_string()),
+                Err(_) => Err("trajectory sink poisoned".to_string()),
+            };
             if let Err(e) = r {
                 self.sink_error = Some(e);
             }

@@ -3,7 +3,6 @@
 use super::config::RunConfig;
 use super::diagnostics::{CaseDiagnostics, FailureSignature};
 use crate::orbit::{post_capture_dv, Elements};
-use crate::scenario::CoastKind;
 use aerocap_kernels::{coast, DensityModel, V3};
 use glam::DVec3;
 use serde::Serialize;
@@ -169,7 +168,7 @@ fn capture_orbit(cfg: &RunConfig, r: DVec3, v: DVec3) -> CaptureOrbit {
         inclination_deg: el.inclination_rad.to_degrees(),
         coast_time_s: dt,
     };
-    if !at_exit.is_elliptic() || cfg.coast == CoastKind::TwoBody {
+    if !at_exit.is_elliptic() || cfg.coast == super::config::Coast::TwoBody {
         return osculating(&at_exit, at_exit.time_to_apoapsis_s());
     }
     let apo = coast::to_apoapsis(

@@ -32,10 +32,7 @@ pub fn standard_metadata(scenario_toml: &str, command_line: &str) -> Vec<(String
 
 /// Write `text` to `path` atomically (temporary name, then rename).
 pub fn write_text_atomic(path: &std::path::Path, text: &str) -> Result<(), OutputError> {
-    let io = |e: std::io::Error| OutputError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    };
+    let io = |e: std::io::Error| OutputError::io(path, e);
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(io)?;
     }

@@ -11,12 +11,40 @@ use thiserror::Error;
 
 pub use crate::schema::Column;
 
+/// Why an output file was not written (the file and the cause).
 #[derive(Debug, Error)]
 pub enum OutputError {
-    #[error("{path}: {message}")]
-    Io { path: String, message: String },
-    #[error("{path}: parquet: {message}")]
-    Parquet { path: String, message: String },
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("{path}: parquet: {source}")]
+    Parquet {
+        path: String,
+        source: parquet::errors::ParquetError,
+    },
+    #[error("{path}: parquet: {source}")]
+    Arrow {
+        path: String,
+        source: arrow::error::ArrowError,
+    },
+    /// A dataset read back lacks a column aerocap writes.
+    #[error("{path}: no {kind} column {column}")]
+    MissingColumn {
+        path: String,
+        column: String,
+        kind: &'static str,
+    },
+}
+
+impl OutputError {
+    pub fn io(path: &Path, source: std::io::Error) -> OutputError {
+        OutputError::Io {
+            path: path.display().to_string(),
+            source,
+        }
+    }
 }
 
 /// What marks a file as one of aerocap's temporaries: `<name>.aerocap-tmp-<pid>` (a user's
@@ -33,11 +61,11 @@ fn tmp_path(path: &Path) -> PathBuf {
 }
 
 /// Columns as one Arrow record batch.
-pub fn columns_to_batch(columns: Vec<Column>) -> Result<RecordBatch, String> {
+pub fn columns_to_batch(columns: Vec<Column>) -> Result<RecordBatch, arrow::error::ArrowError> {
     let fields: Vec<Field> = columns.iter().map(Column::field).collect();
     let schema = Arc::new(Schema::new(fields));
     let arrays: Vec<ArrayRef> = columns.into_iter().map(Column::array).collect();
-    RecordBatch::try_new(schema, arrays).map_err(|e| e.to_string())
+    RecordBatch::try_new(schema, arrays)
 }
 
 /// Writer properties of every aerocap file (Snappy, key-value metadata).
@@ -65,28 +93,21 @@ pub fn write_parquet_atomic(
     metadata: &[(String, String)],
 ) -> Result<(), OutputError> {
     let p = path.display().to_string();
-    let io = |e: std::io::Error| OutputError::Io {
+    let io = |e: std::io::Error| OutputError::io(path, e);
+    let pq = |source| OutputError::Parquet {
         path: p.clone(),
-        message: e.to_string(),
+        source,
     };
-    let pq = |e: parquet::errors::ParquetError| OutputError::Parquet {
+    let arrow = |source| OutputError::Arrow {
         path: p.clone(),
-        message: e.to_string(),
+        source,
     };
-    let batch = columns_to_batch(columns).map_err(|message| OutputError::Parquet {
-        path: p.clone(),
-        message,
-    })?;
+    let batch = columns_to_batch(columns).map_err(arrow)?;
     // The same key-value pairs go into the Arrow schema, so that Arrow readers
     // (`pyarrow.parquet.read_table(...).schema.metadata`) see them as well.
     let map: std::collections::HashMap<String, String> = metadata.iter().cloned().collect();
     let schema = Arc::new(batch.schema().as_ref().clone().with_metadata(map));
-    let batch = batch
-        .with_schema(schema.clone())
-        .map_err(|e| OutputError::Parquet {
-            path: p.clone(),
-            message: e.to_string(),
-        })?;
+    let batch = batch.with_schema(schema.clone()).map_err(arrow)?;
     let props = writer_properties(metadata);
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(io)?;

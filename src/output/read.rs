@@ -2,6 +2,7 @@
 
 use arrow::array::{Array, BooleanArray, Float64Array};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use super::OutputError;
 use std::path::Path;
 
 /// The `captured` column and the named Float64 columns (nulls as `None`), in file order.
@@ -10,28 +11,39 @@ pub struct CaseColumns {
     pub values: Vec<Vec<Option<f64>>>,
 }
 
-pub fn read_f64_columns(path: &Path, names: &[&str]) -> Result<CaseColumns, String> {
-    let where_ = || path.display().to_string();
-    let f = std::fs::File::open(path).map_err(|e| format!("{}: {e}", where_()))?;
+pub fn read_f64_columns(path: &Path, names: &[&str]) -> Result<CaseColumns, OutputError> {
+    let pq = |source| OutputError::Parquet {
+        path: path.display().to_string(),
+        source,
+    };
+    let missing = |column: &str, kind| OutputError::MissingColumn {
+        path: path.display().to_string(),
+        column: column.to_string(),
+        kind,
+    };
+    let f = std::fs::File::open(path).map_err(|e| OutputError::io(path, e))?;
     let reader = ParquetRecordBatchReaderBuilder::try_new(f)
         .and_then(|b| b.with_batch_size(1 << 16).build())
-        .map_err(|e| format!("{}: {e}", where_()))?;
+        .map_err(pq)?;
     let mut out = CaseColumns {
         captured: vec![],
         values: vec![vec![]; names.len()],
     };
     for batch in reader {
-        let b = batch.map_err(|e| format!("{}: {e}", where_()))?;
+        let b = batch.map_err(|source| OutputError::Arrow {
+            path: path.display().to_string(),
+            source,
+        })?;
         let cap = b
             .column_by_name("captured")
             .and_then(|c| c.as_any().downcast_ref::<BooleanArray>())
-            .ok_or_else(|| format!("{}: no Boolean column captured", where_()))?;
+            .ok_or_else(|| missing("captured", "Boolean"))?;
         out.captured.extend((0..b.num_rows()).map(|i| cap.value(i)));
         for (k, name) in names.iter().enumerate() {
             let col = b
                 .column_by_name(name)
                 .and_then(|c| c.as_any().downcast_ref::<Float64Array>())
-                .ok_or_else(|| format!("{}: no Float64 column {name}", where_()))?;
+                .ok_or_else(|| missing(name, "Float64"))?;
             out.values[k]
                 .extend((0..b.num_rows()).map(|i| (!col.is_null(i)).then(|| col.value(i))));
         }

@@ -1,7 +1,7 @@
 use super::{
     columns_to_batch, temporary_path, write_parquet_atomic, writer_properties, Column, OutputError,
 };
-use crate::engine::{RowSink, Trajectory, TrajectoryRow};
+use crate::engine::{RowSink, SinkError, Trajectory, TrajectoryRow};
 use parquet::arrow::ArrowWriter;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -31,6 +31,8 @@ pub struct TrajectoryWriter {
     tmp: PathBuf,
     metadata: Vec<(String, String)>,
     writer: Option<ArrowWriter<std::fs::File>>,
+    /// The error of a `write` the engine was told of by its message.
+    failed: Option<OutputError>,
 }
 
 impl TrajectoryWriter {
@@ -39,24 +41,27 @@ impl TrajectoryWriter {
         metadata: &[(String, String)],
     ) -> Result<TrajectoryWriter, OutputError> {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|e| OutputError::Io {
-                path: dir.display().to_string(),
-                message: e.to_string(),
-            })?;
+            std::fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, e))?;
         }
         Ok(TrajectoryWriter {
             path: path.to_path_buf(),
             tmp: temporary_path(path),
             metadata: metadata.to_vec(),
             writer: None,
+            failed: None,
         })
     }
 
-    fn err(&self, e: impl std::fmt::Display) -> OutputError {
+    fn parquet(&self, source: parquet::errors::ParquetError) -> OutputError {
         OutputError::Parquet {
             path: self.path.display().to_string(),
-            message: e.to_string(),
+            source,
         }
+    }
+
+    /// The error of the `write` that failed, when one did.
+    pub fn take_error(&mut self) -> Option<OutputError> {
+        self.failed.take()
     }
 
     pub fn finish(mut self) -> Result<(), OutputError> {
@@ -64,36 +69,45 @@ impl TrajectoryWriter {
             Some(w) => w,
             None => {
                 // No rows: an empty file of the documented schema.
-                self.write(&[]).map_err(|m| self.err(m))?;
+                self.write_rows(&[])?;
                 self.writer.take().expect("created")
             }
         };
-        let f = w.into_inner().map_err(|e| self.err(e))?;
-        f.sync_all().map_err(|e| self.err(e))?;
-        std::fs::rename(&self.tmp, &self.path).map_err(|e| self.err(e))
+        let f = w.into_inner().map_err(|e| self.parquet(e))?;
+        f.sync_all().map_err(|e| OutputError::io(&self.tmp, e))?;
+        std::fs::rename(&self.tmp, &self.path).map_err(|e| OutputError::io(&self.path, e))
+    }
+
+    /// Append `rows` as one row group.
+    fn write_rows(&mut self, rows: &[TrajectoryRow]) -> Result<(), OutputError> {
+        let arrow = |source| OutputError::Arrow {
+            path: self.path.display().to_string(),
+            source,
+        };
+        let batch = columns_to_batch(rows_columns(rows)).map_err(arrow)?;
+        let map: std::collections::HashMap<String, String> =
+            self.metadata.iter().cloned().collect();
+        let schema = Arc::new(batch.schema().as_ref().clone().with_metadata(map));
+        let batch = batch.with_schema(schema.clone()).map_err(arrow)?;
+        if self.writer.is_none() {
+            let f = std::fs::File::create(&self.tmp).map_err(|e| OutputError::io(&self.tmp, e))?;
+            let props = Some(writer_properties(&self.metadata));
+            let w = ArrowWriter::try_new(f, schema, props).map_err(|e| self.parquet(e))?;
+            self.writer = Some(w);
+        }
+        let w = self.writer.as_mut().expect("created");
+        let r = w.write(&batch).and_then(|_| w.flush());
+        r.map_err(|e| self.parquet(e))
     }
 }
 
 impl RowSink for TrajectoryWriter {
-    fn write(&mut self, rows: &[TrajectoryRow]) -> Result<(), String> {
-        let batch = columns_to_batch(rows_columns(rows))?;
-        let map: std::collections::HashMap<String, String> =
-            self.metadata.iter().cloned().collect();
-        let schema = Arc::new(batch.schema().as_ref().clone().with_metadata(map));
-        let batch = batch
-            .with_schema(schema.clone())
-            .map_err(|e| e.to_string())?;
-        if self.writer.is_none() {
-            let f = std::fs::File::create(&self.tmp)
-                .map_err(|e| format!("{}: {e}", self.tmp.display()))?;
-            self.writer = Some(
-                ArrowWriter::try_new(f, schema, Some(writer_properties(&self.metadata)))
-                    .map_err(|e| e.to_string())?,
-            );
-        }
-        let w = self.writer.as_mut().expect("created");
-        w.write(&batch).map_err(|e| e.to_string())?;
-        w.flush().map_err(|e| e.to_string())
+    fn write(&mut self, rows: &[TrajectoryRow]) -> Result<(), SinkError> {
+        self.write_rows(rows).map_err(|e| {
+            let message = e.to_string();
+            self.failed = Some(e);
+            message.into()
+        })
     }
 }
 

@@ -7,12 +7,14 @@ pub mod arrival;
 mod dispersions;
 mod error;
 mod load;
+mod mode;
 pub mod rules;
 mod user_keys;
 pub mod validate;
 
 pub use dispersions::{check_nominal, physical_ranges, PhysicalRange, MAX_TRUNCATED_FRACTION};
 pub use error::ScenarioError;
+pub use mode::{GuidanceMode, MODE_BANK_SCHEDULE, MODE_CONSTANT_BANK};
 pub use load::{
     apply_override, from_table, load, parse_with_overrides, scenario_from_table,
     DEFAULT_SCENARIO_TOML,
@@ -320,16 +322,12 @@ pub struct HeatingCfg {
     pub sutton_graves_k_si: f64,
 }
 
-/// `guidance.mode` for the two open-loop programs; any other mode names a closed-loop law
-/// of [`crate::guidance::registry`].
-pub const MODE_CONSTANT_BANK: &str = "constant-bank";
-pub const MODE_BANK_SCHEDULE: &str = "bank-schedule";
 
 /// `[guidance]`: the mode, the open-loop programs, and one table per closed-loop law
 /// (`[guidance.<law>]`, defaults in `data/guidance/<law>.toml`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GuidanceCfg {
-    pub mode: String,
+    pub mode: GuidanceMode,
     pub constant_bank_deg: f64,
     pub bank_schedule_time_s: Vec<f64>,
     pub bank_schedule_deg: Vec<f64>,
@@ -342,7 +340,7 @@ pub struct GuidanceCfg {
 impl GuidanceCfg {
     /// Closed loop: the mode names a registered law.
     pub fn is_closed_loop(&self) -> bool {
-        self.mode != MODE_CONSTANT_BANK && self.mode != MODE_BANK_SCHEDULE
+        self.mode.law().is_some()
     }
     /// The table `[guidance.<law>]`.
     pub fn law_table(&self, law: &str) -> Option<&toml::Table> {
@@ -387,6 +385,15 @@ pub enum CoastKind {
     Zonal,
     /// The two-body orbit of the exit state (the thesis's AECASIM reading).
     TwoBody,
+}
+
+impl From<CoastKind> for aerocap_kernels::coast::Coast {
+    fn from(k: CoastKind) -> Self {
+        match k {
+            CoastKind::Zonal => aerocap_kernels::coast::Coast::Zonal,
+            CoastKind::TwoBody => aerocap_kernels::coast::Coast::TwoBody,
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -5,7 +5,7 @@
 
 use super::dispersions::{MAX_FACTOR_SIGMA, MAX_GM_SIGMA, MAX_PROFILE_SIGMA};
 use super::rules::{check_table, Ends, Rule};
-use super::{AtmosphereKind, EntryFrame, Scenario, ScenarioError, MODE_BANK_SCHEDULE};
+use super::{AtmosphereKind, EntryFrame, GuidanceMode, Scenario, ScenarioError};
 
 const INF: f64 = f64::INFINITY;
 
@@ -262,7 +262,7 @@ fn bank_schedule(s: &Scenario) -> Result<(), ScenarioError> {
             &format!("at most {MAX_BANK_SCHEDULE_POINTS} points (every dataset's metadata holds the scenario)"),
         ));
     }
-    if g.mode != MODE_BANK_SCHEDULE {
+    if g.mode != GuidanceMode::BankSchedule {
         return Ok(());
     }
     let n = g.bank_schedule_time_s.len();
@@ -296,7 +296,7 @@ fn bank_schedule(s: &Scenario) -> Result<(), ScenarioError> {
 fn validate_guidance_mode(s: &Scenario) -> Result<(), ScenarioError> {
     let g = &s.guidance;
     let known = |m: &str| crate::data_files::LAW_DEFAULTS.iter().any(|(n, _)| *n == m);
-    if g.is_closed_loop() && !known(&g.mode) {
+    if g.is_closed_loop() && !known(g.mode.as_str()) {
         return Err(ScenarioError::range(
             "guidance.mode",
             format!("\"{}\"", g.mode),

@@ -9,7 +9,7 @@ use std::path::Path;
 
 pub fn write(dir: &Path, s: &Scenario, r: &SensitivityReport) -> Result<(), CampaignError> {
     std::fs::create_dir_all(dir).map_err(|e| CampaignError::io(dir, e))?;
-    let json = serde_json::to_string_pretty(r).map_err(|e| CampaignError::Data(e.to_string()))?;
+    let json = serde_json::to_string_pretty(r)?;
     crate::output::write_text_atomic(&dir.join("sensitivity.json"), &(json + "\n"))?;
     let p99 = |st: &crate::campaign::McStats| st.dv_total_m_s.p99.unwrap_or(f64::NAN);
     let rows: Vec<TornadoRow> = r

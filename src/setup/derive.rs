@@ -3,7 +3,7 @@
 //! rules, then the plan bank found on the nominal flight ([`super::reserve`]).
 
 use super::{case_from_scenario, open_loop_config, reserve, SetupError};
-use crate::engine::{
+use crate::engine::{SinkError, 
     run_batch, BankProgram, RowSink, RunConfig, SinkHandle, TrajectoryRow, G0_M_S2,
 };
 use crate::frames::entry_state;
@@ -65,7 +65,7 @@ struct TailSink {
 }
 
 impl RowSink for TailSink {
-    fn write(&mut self, rows: &[TrajectoryRow]) -> Result<(), String> {
+    fn write(&mut self, rows: &[TrajectoryRow]) -> Result<(), SinkError> {
         for r in rows {
             if r.g_load >= self.g_threshold {
                 self.tail_km_s = 0.0;
@@ -243,7 +243,7 @@ pub(crate) fn law(
 }
 
 fn find(s: &Scenario) -> Result<&'static LawEntry, SetupError> {
-    Ok(registry::find(&s.guidance.mode).ok_or_else(|| {
+    Ok(registry::find(s.guidance.mode.as_str()).ok_or_else(|| {
         ScenarioError::range(
             "guidance.mode",
             format!("\"{}\"", s.guidance.mode),

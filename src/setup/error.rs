@@ -1,18 +1,35 @@
 use crate::scenario::ScenarioError;
-use aerocap_kernels::AtmosphereError;
+use aerocap_kernels::{AtmosphereError, CsvError};
 use thiserror::Error;
+
+/// Why a density or wind table file gave no table.
+#[derive(Debug, Error)]
+pub enum TableFileError {
+    #[error("{0}")]
+    Read(#[from] std::io::Error),
+    #[error("no built-in table {name:?} (built in: {known})")]
+    UnknownBuiltin { name: String, known: String },
+    #[error("{0}")]
+    Csv(#[from] CsvError),
+}
 
 /// Why a validated scenario could not be turned into a run.
 #[derive(Debug, Error)]
 pub enum SetupError {
     #[error("{0}")]
     Atmosphere(#[from] AtmosphereError),
-    #[error("atmosphere.table_file = {path}: {message}")]
-    Table { path: String, message: String },
-    #[error("atmosphere.wind_table_file = {path}: {message}")]
-    Wind { path: String, message: String },
+    #[error("atmosphere.table_file = {path}: {source}")]
+    Table {
+        path: String,
+        source: TableFileError,
+    },
+    #[error("atmosphere.wind_table_file = {path}: {source}")]
+    Wind {
+        path: String,
+        source: TableFileError,
+    },
     #[error("data/atmosphere/cospar_thesis.toml: {0}")]
-    CosparData(String),
+    CosparData(#[source] toml::de::Error),
     #[error("{0}")]
     Guidance(#[from] ScenarioError),
     #[error("dispersions.density_profile_sigma = {sigma} needs an atmosphere table with the density_low_kg_m3 and density_high_kg_m3 envelope columns (the selected atmosphere has none; set it to 0)")]

@@ -17,7 +17,7 @@ pub fn check_law_tables(s: &Scenario) -> Result<(), ScenarioError> {
         let ctx = LawContext {
             scenario: s,
             atmosphere: None,
-            active: s.guidance.mode == *name,
+            active: s.guidance.mode.law() == Some(name.as_ref()),
             derived: None,
         };
         (law.build)(table, &ctx)?;

@@ -15,13 +15,13 @@ mod load;
 pub mod reserve;
 
 pub use case::{bank_program, case_from_entry, case_from_scenario};
-pub use error::SetupError;
+pub use error::{SetupError, TableFileError};
 pub use load::{check_law_tables, load, parse_with_overrides, scenario_from_table, validate};
 
 use crate::engine::{RunConfig, TargetPlane};
-use crate::scenario::{AtmosphereKind, HeatingKind, Scenario};
-use aerocap_kernels::{AtmosphereModel, BankLimits, HeatingModel, Planet};
-use catalog::{cospar_thesis, parse_table_csv, parse_wind_csv, read_table_text};
+use crate::scenario::{AtmosphereKind, HeatingKind, Scenario, TargetPlaneKind};
+use aerocap_kernels::{AtmosphereModel, BankLimits, HeatingModel, Planet, TabulatedAtmosphere, WindTable};
+use catalog::{cospar_thesis, read_table_text};
 
 /// The run configuration of a scenario, its law built with the derived constants.
 pub fn run_config(s: &Scenario) -> Result<RunConfig, SetupError> {
@@ -54,17 +54,24 @@ fn atmosphere(s: &Scenario) -> Result<AtmosphereModel, SetupError> {
     Ok(match s.atmosphere.model {
         AtmosphereKind::Cospar => AtmosphereModel::Cospar(cospar_thesis(iface)?),
         AtmosphereKind::Table => {
-            let path = s.atmosphere.table_file.clone();
-            let text = read_table_text(&path).map_err(|message| SetupError::Table {
-                path: path.clone(),
-                message,
-            })?;
-            AtmosphereModel::Table(
-                parse_table_csv(&text, iface)
-                    .map_err(|message| SetupError::Table { path, message })?,
-            )
+            let path = &s.atmosphere.table_file;
+            let table = read_table_text(path)
+                .and_then(|text| Ok(TabulatedAtmosphere::from_csv(&text, iface)?))
+                .map_err(|source| SetupError::Table {
+                    path: path.clone(),
+                    source,
+                })?;
+            AtmosphereModel::Table(table)
         }
     })
+}
+
+/// The plane the scenario's target names.
+fn target_plane(t: &crate::scenario::Target) -> TargetPlane {
+    match t.plane {
+        TargetPlaneKind::Entry => TargetPlane::Entry,
+        TargetPlaneKind::Inclination => TargetPlane::fixed(t.inclination_deg, t.node_deg),
+    }
 }
 
 /// Everything but the closed-loop law.
@@ -82,12 +89,13 @@ pub(crate) fn open_loop_config(s: &Scenario) -> Result<RunConfig, SetupError> {
     let winds = if wind_path.is_empty() {
         None
     } else {
-        let wind_err = |message| SetupError::Wind {
-            path: wind_path.clone(),
-            message,
-        };
-        let text = read_table_text(wind_path).map_err(wind_err)?;
-        Some(parse_wind_csv(&text).map_err(wind_err)?)
+        let table = read_table_text(wind_path)
+            .and_then(|text| Ok(WindTable::from_csv(&text)?))
+            .map_err(|source| SetupError::Wind {
+                path: wind_path.clone(),
+                source,
+            })?;
+        Some(table)
     };
     let sigma = s.dispersions.density_profile_sigma;
     if sigma > 0.0 && !atmosphere.has_envelope() {
@@ -122,8 +130,8 @@ pub(crate) fn open_loop_config(s: &Scenario) -> Result<RunConfig, SetupError> {
         target_apoapsis_altitude_km: s.target.apoapsis_altitude_km,
         target_periapsis_altitude_km: s.target.periapsis_altitude_km,
         apoapsis_tolerance_km: s.target.apoapsis_tolerance_km,
-        target_plane: TargetPlane::from_target(&s.target),
-        coast: s.sim.coast,
+        target_plane: target_plane(&s.target),
+        coast: s.sim.coast.into(),
         max_g_load: s.constraints.max_g_load,
         max_heat_flux_w_cm2: s.constraints.max_heat_flux_w_cm2,
         max_heat_load_kj_cm2: s.constraints.max_heat_load_kj_cm2,

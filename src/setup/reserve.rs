@@ -23,7 +23,7 @@
 use super::case_from_scenario;
 use super::derive::build;
 use super::SetupError;
-use crate::engine::{
+use crate::engine::{SinkError, 
     run_batch, CaseSpec, DensityStep, Outcome, RowSink, RunConfig, SinkHandle, TrajectoryRow,
 };
 use crate::guidance::derived::Derived;
@@ -128,7 +128,7 @@ struct LegSink {
 }
 
 impl RowSink for LegSink {
-    fn write(&mut self, rows: &[TrajectoryRow]) -> Result<(), String> {
+    fn write(&mut self, rows: &[TrajectoryRow]) -> Result<(), SinkError> {
         let q0 = self.rows.first().map(|r| r.dynamic_pressure_kpa);
         for r in rows.iter().filter(|r| r.time_s >= self.after_s) {
             if q0.is_some_and(|q| r.dynamic_pressure_kpa < q * (-2.0f64).exp()) {

@@ -150,7 +150,7 @@ impl<'a> Describe<'a> {
             peak(&self.tr.rows, |r| r.lateral_speed_km_s.abs()).unwrap_or((f64::NAN, f64::NAN));
         let margin = sc
             .guidance
-            .law_table(&sc.guidance.mode)
+            .law_table(sc.guidance.mode.as_str())
             .and_then(|t| t.get("lateral_margin"))
             .and_then(|m| m.as_float());
         let corridor = margin.map_or(String::new(), |m| {

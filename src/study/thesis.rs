@@ -35,11 +35,11 @@ pub const MARGINS: [(f64, f64, f64); 3] = [
 
 fn with(s: &Scenario, sets: &[String]) -> Result<Scenario, StudyError> {
     let mut t: toml::Table =
-        toml::from_str(&s.to_toml()).map_err(|e| StudyError::Scenario(e.to_string()))?;
+        toml::from_str(&s.to_toml())?;
     for a in sets {
         apply_override(&mut t, a)?;
     }
-    let text = toml::to_string(&t).map_err(|e| StudyError::Scenario(e.to_string()))?;
+    let text = toml::to_string(&t)?;
     Ok(crate::setup::parse_with_overrides(Some(&text), &[])?)
 }
 
@@ -91,10 +91,11 @@ pub fn run_thesis_study(
     if base.planet.name != "mars" {
         // Every section reproduces a Mars figure or table of the thesis (chapter 4), and the
         // budget is a Mars insertion: on another planet nothing of it has a thesis value.
-        return Err(StudyError::Scenario(format!(
-            "planet.name = \"{}\": study thesis reproduces the thesis's Mars chapter (its figures, tables and the Mars insertion budget); fly this planet with simulate, montecarlo, compare or corridor",
-            base.planet.name
-        )));
+        return Err(StudyError::Unsupported {
+            field: "planet.name",
+            value: format!("\"{}\"", base.planet.name),
+            message: "study thesis reproduces the thesis's Mars chapter (its figures, tables and the Mars insertion budget); fly this planet with simulate, montecarlo, compare or corridor".to_string(),
+        });
     }
     std::fs::create_dir_all(out).map_err(|e| StudyError::io(out, e))?;
     let mut rep = Report {
@@ -130,7 +131,7 @@ fn model_assessment(base: &Scenario, rep: &mut Report) -> Result<Summary, StudyE
     let tr = ma
         .trajectory
         .clone()
-        .ok_or(StudyError::Data("no trajectory".into()))?;
+        .ok_or(StudyError::NoTrajectory)?;
     write_trajectory(
         &rep.dir.join("model_assessment_trajectory.parquet"),
         &tr,
@@ -232,7 +233,7 @@ fn configurations(
         let (o, _) = simulate(&sc, true)?;
         let tr = o
             .trajectory
-            .ok_or(StudyError::Data("no trajectory".into()))?;
+            .ok_or(StudyError::NoTrajectory)?;
         overlay.push((format!("L/D {ld}, beta {beta}"), tr, o.summary));
         let r = corridor(&sc, &speeds, &fpas, 0.001, ProgressMode::Quiet)?;
         write_corridor(
@@ -487,7 +488,7 @@ fn lateral(base: &Scenario, rep: &mut Report) -> Result<(), StudyError> {
         lat.push(series(
             o.trajectory
                 .as_ref()
-                .ok_or(StudyError::Data("no trajectory".into()))?,
+                .ok_or(StudyError::NoTrajectory)?,
             &format!("margin {m}"),
             |r| r.lateral_speed_km_s,
         ));

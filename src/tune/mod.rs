@@ -136,7 +136,7 @@ pub fn tune(
     if cases == 0 {
         return Err(TuneError::NoCases(cases));
     }
-    let law = s.guidance.mode.clone();
+    let law = s.guidance.mode.to_string();
     let entry = registry::find(&law).ok_or_else(|| TuneError::OpenLoop {
         mode: law.clone(),
         laws: registry::names(),

@@ -72,10 +72,7 @@ fn search_columns(r: &TuneResult, tunable: &[Tunable]) -> Vec<Column> {
 
 /// Write the three files into `dir`.
 pub fn write(dir: &Path, r: &TuneResult, metadata: &[(String, String)]) -> Result<(), OutputError> {
-    std::fs::create_dir_all(dir).map_err(|e| OutputError::Io {
-        path: dir.display().to_string(),
-        message: e.to_string(),
-    })?;
+    std::fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, e))?;
     let tunable = registry::find(&r.law).map_or(&[][..], |e| e.tunable);
     write_text_atomic(&dir.join(format!("{}.toml", r.law)), &law_toml(r))?;
     write_parquet_atomic(

@@ -182,7 +182,7 @@ pub struct Flown {
 
 pub fn fly(m: &Mission, law: &str, mc_cases: u64) -> Flown {
     let mut s = m.scenario.clone();
-    s.guidance.mode = law.to_string();
+    s.guidance.mode = law.into();
     let cfg = aerocap::setup::run_config(&s).expect("run config");
     let (lo, hi) = m.corridor;
     let w = hi - lo;

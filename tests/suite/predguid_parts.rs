@@ -157,7 +157,7 @@ fn validation_predictor_matches_the_truth_integration() {
             floor_altitude_km: 0.0, // crashes at the surface
             adaptive: None,
             tiers: StepTiers::NONE, // the fixed step everywhere
-            coast: aerocap::scenario::CoastKind::Zonal,
+            coast: aerocap::engine::Coast::Zonal,
             coast_steps: aerocap::kernels::coast::PREDICTOR_COAST_STEPS,
         };
         predict_all(&dy, &set, BankLimits::IDEAL, 4, &[job]).0[0]

@@ -191,7 +191,7 @@ fn compare(
         floor_altitude_km: 0.0, // crashes at the surface
         adaptive: None,
         tiers: StepTiers::NONE, // the fixed step everywhere
-        coast: aerocap::scenario::CoastKind::Zonal,
+        coast: aerocap::engine::Coast::Zonal,
         coast_steps: aerocap::kernels::coast::PREDICTOR_COAST_STEPS,
     };
     let (reference, rc) = predict_all(&dy, &fine, limits, 4, js);

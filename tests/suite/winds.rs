@@ -135,13 +135,18 @@ fn cli_bad_wind_tables_are_rejected_naming_the_key() {
     for (file, expect) in [
         (bad.as_str(), "strictly increasing"),
         ("/nonexistent/wind.csv", "atmosphere.wind_table_file"),
+        // An unknown built-in name lists the shipped tables (data/atmosphere/*.csv).
+        ("builtin:nope", "no built-in table \"nope\" (built in: "),
     ] {
         let s = scenario(&[&format!("atmosphere.wind_table_file={file}")]);
-        let e = aerocap::setup::run_config(&s).unwrap_err().to_string();
+        let err = aerocap::setup::run_config(&s).unwrap_err();
+        let e = err.to_string();
         assert!(
             e.contains("atmosphere.wind_table_file") && e.contains(expect),
             "{e}"
         );
+        // The error keeps its cause (the file's, the table's).
+        assert!(std::error::Error::source(&err).is_some(), "{err:?}");
     }
     let e = parse_with_overrides(None, &["dispersions.wind_scale_sigma=0.9".into()])
         .unwrap_err()

@@ -9,11 +9,13 @@
 //! set the scenario file can name.
 
 mod cospar;
+mod csv;
 mod point;
 mod table;
 mod wind;
 
 pub use cospar::{Cospar, ExponentialBand};
+pub use csv::CsvError;
 pub use point::AirPoint;
 pub use table::TabulatedAtmosphere;
 pub use wind::WindTable;

@@ -4,7 +4,7 @@ use super::lanes::{mask_of, Lanes};
 use super::request::{Job, PredictedEnd, Prediction, PredictorCounters};
 use super::step::{advance, exit_orbit};
 use super::table::PredictorSettings;
-use crate::scenario::CoastKind;
+use aerocap_kernels::coast::Coast;
 use aerocap_kernels::actuator::BankLimits;
 use aerocap_kernels::{coast, DensityModel, Dynamics, F64v, Planet, State, LANES, V3};
 use std::collections::VecDeque;
@@ -182,7 +182,7 @@ pub fn serve<A: DensityModel, T: Copy>(
         mu: b.mu,
         radius: b.radius,
     };
-    let zonal = settings.coast == CoastKind::Zonal;
+    let zonal = settings.coast == Coast::Zonal;
     let mut v = Lanes::idle();
     let mut slots = Slots {
         token: [None; LANES],

@@ -3,7 +3,8 @@
 use super::tiers::{StepRule, StepTiers};
 use crate::guidance::derived::{resolve, Derived};
 use crate::scenario::rules::{check_table, Rule};
-use crate::scenario::{from_table, CoastKind, ScenarioError};
+use crate::scenario::{from_table, ScenarioError};
+use aerocap_kernels::coast::Coast;
 use aerocap_kernels::{coast, AtmosphereModel};
 use serde::Deserialize;
 
@@ -23,7 +24,7 @@ pub struct PredictorSettings {
     /// Fixed step only: the step by altitude (see [`StepTiers`]).
     pub tiers: StepTiers,
     /// After exit: the run's coast (`sim.coast`), set by the engine, not by a law.
-    pub coast: CoastKind,
+    pub coast: Coast,
     /// RK4 steps of the zonal coast to apoapsis (the run's, set by the engine: setup picks
     /// them for the target orbit, `crate::setup::coast`).
     pub coast_steps: usize,
@@ -182,7 +183,7 @@ impl PredictorTable {
                 max_step_s: self.max_step_s,
             }),
             tiers,
-            coast: CoastKind::Zonal,
+            coast: Coast::Zonal,
             coast_steps: coast::PREDICTOR_COAST_STEPS,
         }
     }
