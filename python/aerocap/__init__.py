@@ -11,9 +11,11 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
+import sys
+from typing import Any, Callable, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 import pyarrow as pa
+import pyarrow.compute as pc
 
 from . import _native
 from ._native import BUILD_COMMIT, ScenarioError, __version__
@@ -27,6 +29,8 @@ __all__ = [
     "montecarlo",
     "montecarlo_summary",
     "run_cases",
+    "categorical",
+    "Progress",
     "__version__",
     "BUILD_COMMIT",
 ]
@@ -145,7 +149,7 @@ def corridor(
     cases, corr = _native.corridor(
         _scenario_text(scenario), _sets(overrides), v, f, float(theoretical_tol_deg), cmd
     )
-    return pa.Table.from_batches([cases]), pa.Table.from_batches([corr])
+    return categorical(pa.Table.from_batches([cases])), pa.Table.from_batches([corr])
 
 
 class _Result:
@@ -156,12 +160,57 @@ class _Result:
         self.summary = summary
 
 
-def _fly(campaign: Any) -> _Result:
+#: ``progress``: a callable ``f(cases_done, cases)`` called after every part; ``True`` a
+#: tqdm bar (when tqdm is installed); ``False`` nothing; ``None`` (the default) a tqdm bar
+#: only when stderr is a terminal and tqdm is installed.
+Progress = Union[None, bool, Callable[[int, int], Any]]
+
+
+def _progress_callback(progress: Progress, total: int) -> Tuple[Optional[Callable[[int, int], Any]], Any]:
+    """The callback to call after each part, and the bar to close at the end (or None)."""
+    if callable(progress):
+        return progress, None
+    wanted = progress is True or (progress is None and sys.stderr.isatty())
+    if not wanted:
+        return None, None
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return None, None
+    bar = tqdm(total=total, unit="case", desc="aerocap")
+
+    def update(done: int, _total: int) -> None:
+        bar.update(done - bar.n)
+
+    return update, bar
+
+
+def categorical(table: pa.Table) -> pa.Table:
+    """``table`` with its ``outcome`` column dictionary-encoded (a pandas ``category``); the
+    CLI's Parquet files hold it as text, with the same values."""
+    i = table.schema.get_field_index("outcome")
+    if i < 0 or not pa.types.is_string(table.schema.field(i).type):
+        return table
+    f = table.schema.field(i)
+    col = pc.dictionary_encode(table.column(i))
+    field = pa.field(f.name, col.type, f.nullable, f.metadata)
+    return table.set_column(i, field, col)
+
+
+def _fly(campaign: Any, progress: Progress = None) -> _Result:
     # One part per step with the GIL released; KeyboardInterrupt lands between parts.
-    while campaign.step():
-        pass
+    callback, bar = _progress_callback(progress, campaign.cases)
+    try:
+        while campaign.step():
+            if callback is not None:
+                callback(campaign.cases_done, campaign.cases)
+        if callback is not None:
+            callback(campaign.cases_done, campaign.cases)
+    finally:
+        if bar is not None:
+            bar.close()
     batches, summary = campaign.finish()
-    return _Result(pa.Table.from_batches(batches), json.loads(summary))
+    return _Result(categorical(pa.Table.from_batches(batches)), json.loads(summary))
 
 
 def montecarlo_summary(
@@ -170,6 +219,7 @@ def montecarlo_summary(
     scenario: ScenarioLike = None,
     overrides: Optional[Mapping[str, Any]] = None,
     shard: Optional[str] = None,
+    progress: Progress = None,
 ) -> Tuple[pa.Table, Dict[str, Any]]:
     """As :func:`montecarlo`, returning ``(table, summary)``; ``summary`` equals the CLI's
     summary.json for the same campaign."""
@@ -185,7 +235,7 @@ def montecarlo_summary(
     c = _native.montecarlo(
         _scenario_text(scenario), _sets(overrides), cases, int(seed), shard, BATCH_CASES, cmd
     )
-    r = _fly(c)
+    r = _fly(c, progress)
     return r.table, r.summary
 
 
@@ -195,11 +245,13 @@ def montecarlo(
     scenario: ScenarioLike = None,
     overrides: Optional[Mapping[str, Any]] = None,
     shard: Optional[str] = None,
+    progress: Progress = None,
 ) -> pa.Table:
     """A Monte Carlo of ``cases`` dispersed cases from ``seed``: the rows of
-    ``aerocap montecarlo --cases N --seed S [--shard K/M]``'s cases.parquet. Its statistics
-    (the CLI's summary.json) come with :func:`montecarlo_summary`."""
-    return montecarlo_summary(cases, seed, scenario, overrides, shard)[0]
+    ``aerocap montecarlo --cases N --seed S [--shard K/M]``'s cases.parquet (``outcome``
+    dictionary-encoded: :func:`categorical`). Its statistics (the CLI's summary.json) come
+    with :func:`montecarlo_summary`; ``progress`` as :data:`Progress`."""
+    return montecarlo_summary(cases, seed, scenario, overrides, shard, progress)[0]
 
 
 def _to_batches(table: Any) -> list:
@@ -221,15 +273,17 @@ def run_cases(
     table: Any,
     scenario: ScenarioLike = None,
     overrides: Optional[Mapping[str, Any]] = None,
+    progress: Progress = None,
 ) -> pa.Table:
     """Fly one case per row of ``table`` (pandas, polars or pyarrow); columns are scenario
     keys (``entry.flight_path_angle_deg``, ...; ``case_id`` is reserved: the row index is the
-    case id). The rows of ``aerocap run --cases FILE``'s cases.parquet."""
+    case id). The rows of ``aerocap run --cases FILE``'s cases.parquet (``outcome``
+    dictionary-encoded); ``progress`` as :data:`Progress`."""
     cmd = _command("run_cases", overrides=overrides)
     c = _native.run_cases(
         _scenario_text(scenario), _sets(overrides), _to_batches(table), None, BATCH_CASES, cmd
     )
-    return _fly(c).table
+    return _fly(c, progress).table
 
 
 def feasibility(
@@ -299,7 +353,7 @@ def compare(
             )
         )
         tables = {
-            law["mode"]: pq.read_table(os.path.join(d, law["mode"], "cases.parquet"))
+            law["mode"]: categorical(pq.read_table(os.path.join(d, law["mode"], "cases.parquet")))
             for law in report["laws"]
         }
         return tables, report

@@ -1,7 +1,7 @@
 """Type stubs of the public API (python/aerocap/__init__.py)."""
 
 import os
-from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 import pyarrow as pa
 
@@ -11,6 +11,9 @@ from ._native import __version__ as __version__
 
 ScenarioLike = Union[str, os.PathLike, Mapping[str, Any], None]
 BATCH_CASES: int
+Progress = Union[None, bool, Callable[[int, int], Any]]
+
+def categorical(table: pa.Table) -> pa.Table: ...
 
 def scenario(scenario: ScenarioLike = ..., overrides: Optional[Mapping[str, Any]] = ...) -> Dict[str, Any]: ...
 def simulate(scenario: ScenarioLike = ..., overrides: Optional[Mapping[str, Any]] = ...) -> Dict[str, Any]: ...
@@ -28,6 +31,7 @@ def montecarlo(
     scenario: ScenarioLike = ...,
     overrides: Optional[Mapping[str, Any]] = ...,
     shard: Optional[str] = ...,
+    progress: Progress = ...,
 ) -> pa.Table: ...
 def montecarlo_summary(
     cases: int,
@@ -35,9 +39,13 @@ def montecarlo_summary(
     scenario: ScenarioLike = ...,
     overrides: Optional[Mapping[str, Any]] = ...,
     shard: Optional[str] = ...,
+    progress: Progress = ...,
 ) -> Tuple[pa.Table, Dict[str, Any]]: ...
 def run_cases(
-    table: Any, scenario: ScenarioLike = ..., overrides: Optional[Mapping[str, Any]] = ...
+    table: Any,
+    scenario: ScenarioLike = ...,
+    overrides: Optional[Mapping[str, Any]] = ...,
+    progress: Progress = ...,
 ) -> pa.Table: ...
 def feasibility(
     lift_to_drag: Union[Tuple[float, float, float], str],

@@ -28,8 +28,19 @@ def cli(*args, cwd=None):
     return r.stdout
 
 
+def plain(t: pa.Table) -> pa.Table:
+    """``t`` with its dictionary-encoded columns decoded (the Python API's ``outcome`` is
+    categorical; the CLI's Parquet file holds the same values as text)."""
+    for i, f in enumerate(t.schema):
+        if pa.types.is_dictionary(f.type):
+            col = t.column(i).cast(f.type.value_type)
+            t = t.set_column(i, pa.field(f.name, f.type.value_type, f.nullable, f.metadata), col)
+    return t
+
+
 def same_rows(a: pa.Table, b: pa.Table):
     """Equal columns, types and values (chunking and the command-line metadata aside)."""
+    a = plain(a)
     assert a.schema.names == b.schema.names
     a, b = a.replace_schema_metadata(None), b.replace_schema_metadata(None)
     assert a.schema.equals(b.schema), (a.schema, b.schema)
@@ -260,7 +271,7 @@ def test_compare_equals_cli(tmp_path):
     assert strip(report) == strip(theirs)
     for mode in ("predguid", "fnpag"):
         cli_table = pq.read_table(tmp_path / "cli" / mode / "cases.parquet")
-        assert tables[mode].replace_schema_metadata(None).equals(
+        assert plain(tables[mode]).replace_schema_metadata(None).equals(
             cli_table.combine_chunks().replace_schema_metadata(None))
 
 
@@ -272,3 +283,20 @@ def test_aim_and_sensitivity_equal_cli(tmp_path):
     assert ours == json.loads((tmp_path / "aim" / "aim.json").read_text())
     cli("sensitivity", "--cases", "50", "--out", str(tmp_path / "sens"))
     assert aerocap.sensitivity(cases=50) == json.loads((tmp_path / "sens" / "sensitivity.json").read_text())
+
+
+def test_outcome_is_categorical_and_progress_reports_each_part():
+    # Issue 24: `outcome` a dictionary (pandas category) column with the CLI's values, and a
+    # progress callback called after every part (BATCH_CASES cases) with (done, total).
+    calls = []
+    t = aerocap.montecarlo(2500, 5, progress=lambda done, total: calls.append((done, total)))
+    assert pa.types.is_dictionary(t.schema.field("outcome").type)
+    assert t.to_pandas()["outcome"].dtype == "category"
+    assert set(plain(t).column("outcome").to_pylist()) <= {
+        "target_match", "target_miss", "crash", "structure_failure", "max_heat_flux", "burnout",
+        "failed", "time_limit"}
+    parts = -(-2500 // aerocap.BATCH_CASES)
+    assert [d for d, _ in calls[:parts]] == [min(2500, aerocap.BATCH_CASES * (k + 1)) for k in range(parts)]
+    assert calls[-1] == (2500, 2500) and all(total == 2500 for _, total in calls)
+    # Off: no callback, the same rows.
+    assert aerocap.montecarlo(2500, 5, progress=False).equals(t)
