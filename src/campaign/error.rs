@@ -100,6 +100,4 @@ impl CampaignError {
             source: e.into(),
         }
     }
-
 }
-

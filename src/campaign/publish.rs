@@ -62,17 +62,7 @@ pub(super) struct PlotData {
 }
 
 /// The caption of a scenario's campaign plots: law, planet, vehicle, target.
-pub fn plot_caption(s: &crate::scenario::Scenario) -> String {
-    format!(
-        "{}, {}, L/D {}, beta {} kg/m^2, {} x {} km",
-        s.guidance.mode,
-        s.planet.name,
-        s.vehicle.lift_to_drag,
-        s.vehicle.ballistic_coefficient_kg_m2,
-        s.target.apoapsis_altitude_km,
-        s.target.periapsis_altitude_km
-    )
-}
+pub use crate::plots::scenario_caption as plot_caption;
 
 /// Writes one dataset file from batches in case-id order.
 pub struct Publisher {
@@ -184,9 +174,7 @@ impl Publisher {
         }
         self.seen += b.num_rows() as u64;
         let schema = self.schema(b);
-        let b = b
-            .clone()
-            .with_schema(schema.clone())?;
+        let b = b.clone().with_schema(schema.clone())?;
         if let Some(m) = self.memory.as_mut() {
             m.push(b);
             return Ok(());

@@ -193,15 +193,11 @@ impl Shard {
 
     pub fn parse(s: &str) -> Result<Shard, CampaignError> {
         let bad = |why: &str| CampaignError::input("shard", format!("--shard = {s}: {why}"));
-        let (k, m) = s.split_once('/').ok_or_else(|| bad("expected K/M, e.g. 0/4"))?;
-        let k: u64 = k
-            .trim()
-            .parse()
-            .map_err(|_| bad("K must be an integer"))?;
-        let m: u64 = m
-            .trim()
-            .parse()
-            .map_err(|_| bad("M must be an integer"))?;
+        let (k, m) = s
+            .split_once('/')
+            .ok_or_else(|| bad("expected K/M, e.g. 0/4"))?;
+        let k: u64 = k.trim().parse().map_err(|_| bad("K must be an integer"))?;
+        let m: u64 = m.trim().parse().map_err(|_| bad("M must be an integer"))?;
         if m == 0 || k >= m {
             return Err(bad("allowed 0 <= K < M"));
         }

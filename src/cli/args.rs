@@ -89,6 +89,10 @@ pub enum Cmd {
         /// Write DIR/trajectory.parquet (every step, streamed in row groups).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// With --out: also draw DIR/{altitude,speed,bank,g_load,heat_flux,lateral_speed}
+        /// (.svg, .png) against time.
+        #[arg(long)]
+        plots: bool,
         /// Print exactly one JSON object on stdout.
         #[arg(long)]
         json: bool,

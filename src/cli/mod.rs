@@ -50,7 +50,12 @@ pub fn print_json(v: &impl serde::Serialize) -> CliResult {
 pub fn dispatch(cmd: Cmd) -> CliResult {
     match cmd {
         Cmd::Scenario { sc, raw } => single::scenario(&sc, raw),
-        Cmd::Simulate { sc, out, json } => single::simulate(&sc, out.as_deref(), json),
+        Cmd::Simulate {
+            sc,
+            out,
+            plots,
+            json,
+        } => single::simulate(&sc, out.as_deref(), plots, json),
         Cmd::Budget { sc, json } => single::budget(&sc, json),
         Cmd::Datasets => {
             print!("{}", aerocap::datasets::markdown());

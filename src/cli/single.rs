@@ -21,7 +21,10 @@ pub fn scenario(sc: &ScenarioArgs, raw: bool) -> CliResult {
     Ok(())
 }
 
-pub fn simulate(sc: &ScenarioArgs, out: Option<&Path>, json: bool) -> CliResult {
+pub fn simulate(sc: &ScenarioArgs, out: Option<&Path>, plots: bool, json: bool) -> CliResult {
+    if plots && out.is_none() {
+        return Err("--plots draws from DIR/trajectory.parquet: it needs --out DIR".into());
+    }
     let s = load(sc)?;
     let mut md = standard_metadata(&s.to_toml(), &command_line());
     md.extend(aerocap::setup::derived_metadata(&s)?);
@@ -29,6 +32,16 @@ pub fn simulate(sc: &ScenarioArgs, out: Option<&Path>, json: bool) -> CliResult 
     let (o, st, rows) = aerocap::simulate::simulate_to(&s, path.as_deref(), &md)?;
     if let Some(p) = &path {
         eprintln!("wrote {} ({rows} rows)", p.display());
+        if let (true, Some(dir)) = (plots, out) {
+            let caption = aerocap::plots::scenario_caption(&s);
+            let stems = aerocap::plots::history_plots(dir, p, &caption)
+                .map_err(aerocap::campaign::CampaignError::Plot)?;
+            eprintln!(
+                "wrote {} history plots (.svg, .png) in {}",
+                stems.len(),
+                dir.display()
+            );
+        }
     }
     if json {
         println!("{}", serde_json::to_string(&o.summary)?);

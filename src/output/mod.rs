@@ -11,7 +11,7 @@ pub use parquet_file::{
     TEMP_MARKER,
 };
 pub use progress::{Progress, ProgressMode, LINE_PERIOD_S, MIN_LINE_PERIOD_S};
-pub use read::{read_f64_columns, CaseColumns};
+pub use read::{read_f64, read_f64_columns, CaseColumns};
 pub use summary_text::render_summary;
 pub use trajectory::{rows_columns, trajectory_columns, write_trajectory, TrajectoryWriter};
 

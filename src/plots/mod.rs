@@ -2,10 +2,25 @@
 //! (data/fonts, free license), so no system fonts are needed.
 
 mod contour;
+mod histories;
 mod lines;
 mod tornado;
 
 pub use contour::{contour_chart, levels, segments, ChartText, Grid};
+pub use histories::history_plots;
+
+/// What flew, for the titles of a scenario's plots: law, planet, vehicle, target.
+pub fn scenario_caption(s: &crate::scenario::Scenario) -> String {
+    format!(
+        "{}, {}, L/D {}, beta {} kg/m^2, {} x {} km",
+        s.guidance.mode,
+        s.planet.name,
+        s.vehicle.lift_to_drag,
+        s.vehicle.ballistic_coefficient_kg_m2,
+        s.target.apoapsis_altitude_km,
+        s.target.periapsis_altitude_km
+    )
+}
 pub use lines::{line_plot, scatter_plot, Series};
 pub use tornado::{tornado, TornadoRow};
 // PlotError and PlotResult are defined below.
@@ -32,6 +47,9 @@ pub enum PlotError {
     Io { path: String, message: String },
     #[error("plot: {0}")]
     Draw(String),
+    /// The dataset a plot reads could not be read.
+    #[error("plot: {0}")]
+    Data(#[from] crate::output::OutputError),
 }
 
 impl PlotError {

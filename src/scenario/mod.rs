@@ -14,11 +14,11 @@ pub mod validate;
 
 pub use dispersions::{check_nominal, physical_ranges, PhysicalRange, MAX_TRUNCATED_FRACTION};
 pub use error::ScenarioError;
-pub use mode::{GuidanceMode, MODE_BANK_SCHEDULE, MODE_CONSTANT_BANK};
 pub use load::{
     apply_override, from_table, load, parse_with_overrides, scenario_from_table,
     DEFAULT_SCENARIO_TOML,
 };
+pub use mode::{GuidanceMode, MODE_BANK_SCHEDULE, MODE_CONSTANT_BANK};
 pub use user_keys::SHALLOWEST_ENTRY_FPA_DEG;
 pub use validate::validate;
 
@@ -321,7 +321,6 @@ pub struct HeatingCfg {
     /// Sutton-Graves constant of the planet's gas, kg^0.5/m (model = "sutton-graves").
     pub sutton_graves_k_si: f64,
 }
-
 
 /// `[guidance]`: the mode, the open-loop programs, and one table per closed-loop law
 /// (`[guidance.<law>]`, defaults in `data/guidance/<law>.toml`).

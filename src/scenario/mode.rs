@@ -86,7 +86,10 @@ mod tests {
         for text in [MODE_CONSTANT_BANK, MODE_BANK_SCHEDULE, "predguid", "fnpag"] {
             let m = GuidanceMode::from(text);
             assert_eq!(m.as_str(), text);
-            assert_eq!(m.law().is_some(), text != MODE_CONSTANT_BANK && text != MODE_BANK_SCHEDULE);
+            assert_eq!(
+                m.law().is_some(),
+                text != MODE_CONSTANT_BANK && text != MODE_BANK_SCHEDULE
+            );
         }
     }
 }

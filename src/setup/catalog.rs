@@ -25,8 +25,7 @@ struct BandFile {
 
 /// The thesis COSPAR model with the given interface altitude.
 pub fn cospar_thesis(interface_altitude_km: f64) -> Result<Cospar, SetupError> {
-    let f: CosparFile =
-        toml::from_str(COSPAR_THESIS_TOML).map_err(SetupError::CosparData)?;
+    let f: CosparFile = toml::from_str(COSPAR_THESIS_TOML).map_err(SetupError::CosparData)?;
     let bands = f
         .band
         .into_iter()

@@ -3,8 +3,8 @@
 //! rules, then the plan bank found on the nominal flight ([`super::reserve`]).
 
 use super::{case_from_scenario, open_loop_config, reserve, SetupError};
-use crate::engine::{SinkError, 
-    run_batch, BankProgram, RowSink, RunConfig, SinkHandle, TrajectoryRow, G0_M_S2,
+use crate::engine::{
+    run_batch, BankProgram, RowSink, RunConfig, SinkError, SinkHandle, TrajectoryRow, G0_M_S2,
 };
 use crate::frames::entry_state;
 use crate::guidance::derived::{Derived, AUTO};

@@ -20,7 +20,9 @@ pub use load::{check_law_tables, load, parse_with_overrides, scenario_from_table
 
 use crate::engine::{RunConfig, TargetPlane};
 use crate::scenario::{AtmosphereKind, HeatingKind, Scenario, TargetPlaneKind};
-use aerocap_kernels::{AtmosphereModel, BankLimits, HeatingModel, Planet, TabulatedAtmosphere, WindTable};
+use aerocap_kernels::{
+    AtmosphereModel, BankLimits, HeatingModel, Planet, TabulatedAtmosphere, WindTable,
+};
 use catalog::{cospar_thesis, read_table_text};
 
 /// The run configuration of a scenario, its law built with the derived constants.

@@ -23,8 +23,9 @@
 use super::case_from_scenario;
 use super::derive::build;
 use super::SetupError;
-use crate::engine::{SinkError, 
-    run_batch, CaseSpec, DensityStep, Outcome, RowSink, RunConfig, SinkHandle, TrajectoryRow,
+use crate::engine::{
+    run_batch, CaseSpec, DensityStep, Outcome, RowSink, RunConfig, SinkError, SinkHandle,
+    TrajectoryRow,
 };
 use crate::guidance::derived::Derived;
 use crate::guidance::registry::{LawEntry, ReserveSide, ReserveSpec};

@@ -34,8 +34,7 @@ pub const MARGINS: [(f64, f64, f64); 3] = [
 ];
 
 fn with(s: &Scenario, sets: &[String]) -> Result<Scenario, StudyError> {
-    let mut t: toml::Table =
-        toml::from_str(&s.to_toml())?;
+    let mut t: toml::Table = toml::from_str(&s.to_toml())?;
     for a in sets {
         apply_override(&mut t, a)?;
     }
@@ -128,10 +127,7 @@ type RowFn = fn(&TrajectoryRow) -> f64;
 /// Thesis 4.2: the single case, its table and eleven time histories.
 fn model_assessment(base: &Scenario, rep: &mut Report) -> Result<Summary, StudyError> {
     let (ma, _) = simulate(base, true)?;
-    let tr = ma
-        .trajectory
-        .clone()
-        .ok_or(StudyError::NoTrajectory)?;
+    let tr = ma.trajectory.clone().ok_or(StudyError::NoTrajectory)?;
     write_trajectory(
         &rep.dir.join("model_assessment_trajectory.parquet"),
         &tr,
@@ -231,9 +227,7 @@ fn configurations(
             ],
         )?;
         let (o, _) = simulate(&sc, true)?;
-        let tr = o
-            .trajectory
-            .ok_or(StudyError::NoTrajectory)?;
+        let tr = o.trajectory.ok_or(StudyError::NoTrajectory)?;
         overlay.push((format!("L/D {ld}, beta {beta}"), tr, o.summary));
         let r = corridor(&sc, &speeds, &fpas, 0.001, ProgressMode::Quiet)?;
         write_corridor(
@@ -486,9 +480,7 @@ fn lateral(base: &Scenario, rep: &mut Report) -> Result<(), StudyError> {
         incs.push(s.inclination_deg.unwrap_or(f64::NAN));
         revs.push(s.bank_reversals);
         lat.push(series(
-            o.trajectory
-                .as_ref()
-                .ok_or(StudyError::NoTrajectory)?,
+            o.trajectory.as_ref().ok_or(StudyError::NoTrajectory)?,
             &format!("margin {m}"),
             |r| r.lateral_speed_km_s,
         ));

@@ -1,5 +1,6 @@
 //! The binary as a user runs it.
 
+use crate::common::tmpdir;
 use std::process::Command;
 
 fn aerocap(args: &[&str]) -> std::process::Output {
@@ -266,4 +267,45 @@ fn cli_a_table_file_the_model_does_not_read_is_an_error() {
         e.contains("atmosphere.table_file") && e.contains("no effect"),
         "{e}"
     );
+}
+
+#[test]
+fn cli_simulate_plots_draw_the_histories_naming_the_law() {
+    // Issue 24: `simulate --out DIR --plots` draws altitude, speed, bank, g-load, heat flux
+    // and lateral speed against time, each title naming the law and planet; `--plots`
+    // without `--out` is a usage error naming --out.
+    let d = tmpdir("simulate-plots");
+    let o = aerocap(&[
+        "simulate",
+        "--set",
+        "guidance.mode=fnpag",
+        "--out",
+        d.to_str().unwrap(),
+        "--plots",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for stem in [
+        "altitude",
+        "speed",
+        "bank",
+        "g_load",
+        "heat_flux",
+        "lateral_speed",
+    ] {
+        let svg = std::fs::read_to_string(d.join(format!("{stem}.svg"))).unwrap();
+        assert!(
+            svg.contains("fnpag, mars"),
+            "{stem}: the title names the law"
+        );
+        assert!(
+            std::fs::metadata(d.join(format!("{stem}.png")))
+                .unwrap()
+                .len()
+                > 1000
+        );
+    }
+    let o = aerocap(&["simulate", "--plots"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--out"));
+    let _ = std::fs::remove_dir_all(&d);
 }

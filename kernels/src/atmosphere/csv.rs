@@ -40,7 +40,9 @@ fn cells(text: &str) -> Result<(Vec<&str>, Vec<Vec<&str>>), CsvError> {
         .split(',')
         .map(str::trim)
         .collect();
-    let rows = lines.map(|l| l.split(',').map(str::trim).collect()).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(str::trim).collect())
+        .collect();
     Ok((header, rows))
 }
 
@@ -135,7 +137,10 @@ mod tests {
         let e = WindTable::from_csv("altitude_km,east_m_s\n0,1\n").unwrap_err();
         assert_eq!(e, CsvError::MissingColumn("north_m_s"));
         let e = TabulatedAtmosphere::from_csv("altitude_km,density_kg_m3\n0\n", 100.0);
-        assert!(matches!(e, Err(CsvError::MissingCell { row: 1, .. })), "{e:?}");
+        assert!(
+            matches!(e, Err(CsvError::MissingCell { row: 1, .. })),
+            "{e:?}"
+        );
         assert!(matches!(
             TabulatedAtmosphere::from_csv("# only\n", 100.0),
             Err(CsvError::Empty)

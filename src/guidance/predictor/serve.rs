@@ -4,8 +4,8 @@ use super::lanes::{mask_of, Lanes};
 use super::request::{Job, PredictedEnd, Prediction, PredictorCounters};
 use super::step::{advance, exit_orbit};
 use super::table::PredictorSettings;
-use aerocap_kernels::coast::Coast;
 use aerocap_kernels::actuator::BankLimits;
+use aerocap_kernels::coast::Coast;
 use aerocap_kernels::{coast, DensityModel, Dynamics, F64v, Planet, State, LANES, V3};
 use std::collections::VecDeque;
 
