@@ -120,6 +120,7 @@ pub fn write_corridor(
         title,
         &run.points,
         &refs,
+        &run.theoretical,
     )?)
 }
 

@@ -1,6 +1,9 @@
 //! Corridor map like thesis figure 4.28: one coloured cell per (flight-path angle, speed)
-//! case, by outcome class.
+//! case, by outcome class, with the theoretical corridor's edges (full lift up reaching the
+//! target, full lift down) and the steep edge of the corridor within the load limits drawn
+//! over the cells, speed by speed.
 
+use super::bands::TheoreticalCorridor;
 use super::grid::GridPoint;
 use crate::engine::{Outcome, Summary};
 use crate::plots::PlotResult;
@@ -21,6 +24,41 @@ pub fn outcome_color(o: Outcome) -> RGBColor {
     }
 }
 
+/// The theoretical corridor's edges (undershoot, overshoot) on the map.
+pub const THEORETICAL_EDGE_COLOR: RGBColor = RGBColor(0, 0, 0);
+/// The steep edge of the corridor within the limits, where it is steeper-bounded by a limit.
+pub const LIMIT_EDGE_COLOR: RGBColor = RGBColor(255, 215, 0);
+
+/// One edge to draw: its label, colour, and the (FPA, speed) point of each speed that has it.
+type Edge = (&'static str, RGBColor, Vec<(f64, f64)>);
+
+/// The edges to draw.
+fn edges(theoretical: &[TheoreticalCorridor]) -> [Edge; 3] {
+    let line = |f: fn(&TheoreticalCorridor) -> Option<f64>| -> Vec<(f64, f64)> {
+        theoretical
+            .iter()
+            .filter_map(|t| Some((f(t)?, t.speed_km_s)))
+            .collect()
+    };
+    [
+        (
+            "theoretical: lift up",
+            THEORETICAL_EDGE_COLOR,
+            line(|t| t.fpa_undershoot_deg),
+        ),
+        (
+            "theoretical: lift down",
+            THEORETICAL_EDGE_COLOR,
+            line(|t| t.fpa_overshoot_deg),
+        ),
+        (
+            "within the limits",
+            LIMIT_EDGE_COLOR,
+            line(|t| t.fpa_constrained_steep_deg),
+        ),
+    ]
+}
+
 fn step_of(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v.dedup();
@@ -35,6 +73,7 @@ fn draw<DB: DrawingBackend>(
     title: &str,
     pts: &[GridPoint],
     sums: &[&Summary],
+    theoretical: &[TheoreticalCorridor],
 ) -> PlotResult {
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| crate::plots::PlotError::draw(x);
     let xs: Vec<f64> = pts.iter().map(|p| p.flight_path_angle_deg).collect();
@@ -74,6 +113,15 @@ fn draw<DB: DrawingBackend>(
             )
         }))
         .map_err(e)?;
+    let lines = edges(theoretical);
+    for (_, color, points) in &lines {
+        let inside = points
+            .iter()
+            .filter(|(x, y)| (x0..=x1).contains(x) && (y0..=y1).contains(y));
+        chart
+            .draw_series(LineSeries::new(inside.copied(), color.stroke_width(3)))
+            .map_err(e)?;
+    }
     let present: Vec<Outcome> = Outcome::ALL
         .iter()
         .copied()
@@ -95,15 +143,39 @@ fn draw<DB: DrawingBackend>(
             ))
             .map_err(e)?;
     }
+    let mut y = 60 + 28 * present.len() as i32 + 14;
+    // One legend entry per colour: the lift-down edge shares the lift-up edge's.
+    let shown = lines
+        .iter()
+        .filter(|l| !l.2.is_empty() && l.0 != "theoretical: lift down");
+    for (label, color, _) in shown {
+        let text = match *label {
+            "theoretical: lift up" => "theoretical corridor",
+            other => other,
+        };
+        legend
+            .draw(&Rectangle::new([(10, y + 7), (30, y + 11)], color.filled()))
+            .map_err(e)?;
+        legend
+            .draw(&Text::new(text, (38, y + 2), ("sans-serif", 15)))
+            .map_err(e)?;
+        y += 28;
+    }
     Ok(())
 }
 
 /// Write `<stem>.svg` and `<stem>.png`.
-pub fn corridor_map(stem: &Path, title: &str, pts: &[GridPoint], sums: &[&Summary]) -> PlotResult {
+pub fn corridor_map(
+    stem: &Path,
+    title: &str,
+    pts: &[GridPoint],
+    sums: &[&Summary],
+    theoretical: &[TheoreticalCorridor],
+) -> PlotResult {
     crate::plots::svg_and_png(
         stem,
         (900, 520),
-        |r| draw(r, title, pts, sums),
-        |r| draw(r, title, pts, sums),
+        |r| draw(r, title, pts, sums, theoretical),
+        |r| draw(r, title, pts, sums, theoretical),
     )
 }

@@ -420,3 +420,61 @@ fn regression_resume_and_merge_refuse_a_changed_input_file() {
     assert!(e.contains("atmosphere.wind_table_file"), "{e}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn validation_corridor_map_draws_the_corridor_edges() {
+    // Issue 24: the map draws the theoretical corridor (black: full lift up reaching the
+    // target, full lift down) and the steep edge within the limits (gold), one vertex per
+    // speed whose edge lies on the grid: the SVG's 3-pixel polylines of those colours carry
+    // exactly those vertices.
+    let speeds = [5.0, 5.5, 6.0, 6.5, 7.0];
+    let fpas: Vec<f64> = (0..=50).map(|i| -30.0 + 0.5 * i as f64).collect();
+    let s = scenario(&[]);
+    let r = aerocap::corridor::jobs::corridor(
+        &s,
+        &speeds,
+        &fpas,
+        0.01,
+        aerocap::output::ProgressMode::Quiet,
+    )
+    .unwrap();
+    let d = tmpdir("corridor-edges");
+    aerocap::corridor::jobs::write_corridor(&d, &r, &s, "test", "edges", "map").unwrap();
+    let svg = std::fs::read_to_string(d.join("map.svg")).unwrap();
+    let vertices = |color: &str| -> Vec<usize> {
+        svg.split("<polyline")
+            .skip(1)
+            .filter(|p| p.contains(&format!("stroke=\"{color}\" stroke-width=\"3\"")))
+            .map(|p| {
+                let pts = p
+                    .split("points=\"")
+                    .nth(1)
+                    .unwrap()
+                    .split('"')
+                    .next()
+                    .unwrap();
+                pts.split_whitespace().count()
+            })
+            .collect()
+    };
+    let on_grid = |f: fn(&aerocap::corridor::bands::TheoreticalCorridor) -> Option<f64>| {
+        r.theoretical
+            .iter()
+            .filter_map(f)
+            .filter(|x| (-30.25..=-4.75).contains(x))
+            .count()
+    };
+    let black = vertices("#000000");
+    let lift_up = on_grid(|t| t.fpa_undershoot_deg);
+    let lift_down = on_grid(|t| t.fpa_overshoot_deg);
+    assert_eq!(black, vec![lift_up, lift_down], "{svg:.0}");
+    assert_eq!(
+        lift_down,
+        speeds.len(),
+        "every speed has its overshoot edge on the grid"
+    );
+    let gold = vertices("#FFD700");
+    assert_eq!(gold, vec![on_grid(|t| t.fpa_constrained_steep_deg)]);
+    assert!(gold[0] >= 2, "the within-limits edge is drawn");
+    let _ = std::fs::remove_dir_all(&d);
+}
