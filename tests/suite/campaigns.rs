@@ -171,6 +171,16 @@ fn validation_dispersion_draws_match_their_distributions() {
     assert!(draws.iter().all(|d| (d.density_bias - 1.0).abs() <= 0.3));
 }
 
+/// The corridor job over `speeds` x `fpas`, theoretical corridor to 0.01 deg, quietly.
+fn corridor_of(
+    s: &aerocap::scenario::Scenario,
+    speeds: &[f64],
+    fpas: &[f64],
+) -> aerocap::corridor::jobs::CorridorRun {
+    aerocap::corridor::jobs::corridor(s, speeds, fpas, 0.01, aerocap::output::ProgressMode::Quiet)
+        .unwrap()
+}
+
 #[test]
 fn validation_corridor_maps_have_the_thesis_shape() {
     // Every thesis configuration (section 4.3): crash (or a structural limit) at the steep end,
@@ -188,14 +198,7 @@ fn validation_corridor_maps_have_the_thesis_shape() {
             &format!("vehicle.lift_to_drag={ld}"),
             &format!("vehicle.ballistic_coefficient_kg_m2={beta}"),
         ]);
-        let r = aerocap::corridor::jobs::corridor(
-            &s,
-            &speeds,
-            &fpas,
-            0.01,
-            aerocap::output::ProgressMode::Quiet,
-        )
-        .unwrap();
+        let r = corridor_of(&s, &speeds, &fpas);
         for (k, v) in speeds.iter().enumerate() {
             let row = &r.summaries[k * fpas.len()..(k + 1) * fpas.len()];
             let steep = row[0].outcome;
@@ -430,14 +433,7 @@ fn validation_corridor_map_draws_the_corridor_edges() {
     let speeds = [5.0, 5.5, 6.0, 6.5, 7.0];
     let fpas: Vec<f64> = (0..=50).map(|i| -30.0 + 0.5 * i as f64).collect();
     let s = scenario(&[]);
-    let r = aerocap::corridor::jobs::corridor(
-        &s,
-        &speeds,
-        &fpas,
-        0.01,
-        aerocap::output::ProgressMode::Quiet,
-    )
-    .unwrap();
+    let r = corridor_of(&s, &speeds, &fpas);
     let d = tmpdir("corridor-edges");
     aerocap::corridor::jobs::write_corridor(&d, &r, &s, "test", "edges", "map").unwrap();
     let svg = std::fs::read_to_string(d.join("map.svg")).unwrap();
