@@ -16,6 +16,7 @@ mod draw;
 mod error;
 mod memory;
 mod merge;
+mod plot_data;
 pub mod publish;
 mod report;
 mod run;

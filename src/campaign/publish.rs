@@ -4,6 +4,7 @@
 //! accumulated on the way, in bounded memory.
 
 use super::error::CampaignError;
+use super::plot_data::PlotData;
 use super::stats::{McStats, StatRow, StatsAccumulator};
 use crate::output::{temporary_path, writer_properties};
 use crate::plots::{line_plot, scatter_plot, Series};
@@ -44,22 +45,6 @@ const HEAT_LOAD: &str = "heat_load_kj_cm2";
 /// The entry angle: drawn (Monte Carlo), or a case table's scenario key.
 const FPA_DRAWN: &str = "flight_path_angle_deg";
 const FPA_TABLE: &str = "entry.flight_path_angle_deg";
-
-/// What the plots need, accumulated case by case.
-pub(super) struct PlotData {
-    pub(super) lo: f64,
-    pub(super) hi: f64,
-    pub(super) counts: Vec<usize>,
-    pub(super) captured_apoapses: usize,
-    pub(super) stride: u64,
-    pub(super) scatter: BTreeMap<String, Vec<(f64, f64)>>,
-    /// Sampled cases the scatter cannot show (no apoapsis: crash, hyperbolic; or off scale).
-    pub(super) off_plot: usize,
-    /// The band, target +- tolerance, km.
-    pub(super) band: (f64, f64),
-    /// What flew: law, planet, vehicle, target (every title names it).
-    pub(super) caption: String,
-}
 
 /// The caption of a scenario's campaign plots: law, planet, vehicle, target.
 pub use crate::plots::scenario_caption as plot_caption;

@@ -3,7 +3,7 @@
 //! plots with captions that count what each shows and leaves out. Every number is the run's.
 
 use super::error::CampaignError;
-use super::publish::PlotData;
+use super::plot_data::PlotData;
 use super::stats::{McStats, Percentiles};
 use std::fmt::Write;
 use std::path::Path;

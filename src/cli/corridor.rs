@@ -64,7 +64,13 @@ pub fn feasibility(a: &FeasibilityCmd) -> CliResult {
     let t0 = std::time::Instant::now();
     let pts = f::feasibility(&s, &axes, bracket(&a.fpa_bracket)?, a.theoretical_tol_deg)?;
     let wall_s = t0.elapsed().as_secs_f64();
-    let charts = f::write_feasibility(out, &s, &axes, &pts, &command_line())?;
+    let charts = aerocap::corridor::feasibility_output::write_feasibility(
+        out,
+        &s,
+        &axes,
+        &pts,
+        &command_line(),
+    )?;
     let with = pts
         .iter()
         .filter(|p| p.corridor.width_deg.is_some())

@@ -127,6 +127,16 @@ fn draw<DB: DrawingBackend>(
         .copied()
         .filter(|o| sums.iter().any(|s| s.outcome == *o))
         .collect();
+    draw_legend(&legend, &present, &lines)
+}
+
+/// The legend: each outcome present, then each edge drawn.
+fn draw_legend<DB: DrawingBackend>(
+    legend: &DrawingArea<DB, Shift>,
+    present: &[Outcome],
+    lines: &[Edge],
+) -> PlotResult {
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| crate::plots::PlotError::draw(x);
     for (i, o) in present.iter().enumerate() {
         let y = 60 + 28 * i as i32;
         legend

@@ -4,6 +4,7 @@
 pub mod bands;
 pub mod columns;
 pub mod feasibility;
+pub mod feasibility_output;
 mod feasibility_report;
 pub mod grid;
 pub mod jobs;

@@ -1346,10 +1346,9 @@ fn cli_merge_killed_midway_then_rerun_completes() {
     }
     assert!(killed, "no merge of 10 was killed while it wrote a file");
     assert!(temporary(&out), "the killed merge left its temporary");
-    assert!(
-        manifest(&out)["complete"] != true,
-        "a killed merge is not complete"
-    );
+    // Killed before its manifest was written (a race under load) or after: not complete.
+    let complete = out.join("manifest.json").exists() && manifest(&out)["complete"] == true;
+    assert!(!complete, "a killed merge is not complete");
     let o = bin().args(&args).output().unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
