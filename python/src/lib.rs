@@ -336,7 +336,9 @@ fn compare_json(
     out: &str,
     command_line: &str,
 ) -> PyResult<String> {
-    let s = load(py, toml_text, &sets)?;
+    let flown = aerocap::scenario::LawsFlown::Modes(&modes);
+    let s = aerocap::setup::parse_flying(toml_text, &sets, flown)
+        .map_err(|e| from_scenario(py, &e))?;
     let mut o = aerocap::campaign::McOptions::new(std::path::PathBuf::from(out), cases, seed);
     o.command_line = command_line.to_string();
     o.progress = aerocap::output::ProgressMode::Quiet;

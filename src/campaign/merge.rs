@@ -11,7 +11,8 @@ use super::runner::{
 };
 use super::stats::McStats;
 use crate::output::BUILD_COMMIT;
-use crate::setup::parse_with_overrides;
+use crate::scenario::LawsFlown;
+use crate::setup::parse_flying;
 use crate::store::{
     remove_stale_temporaries, sha256_file, DirLock, Identity, Manifest, StoreError,
 };
@@ -336,7 +337,7 @@ fn write_merged(
     command_line: &str,
 ) -> Result<McStats, CampaignError> {
     let scenario_toml = dirs[0].1.scenario_toml.clone();
-    let s = parse_with_overrides(Some(&scenario_toml), &[])?;
+    let s = parse_flying(Some(&scenario_toml), &[], LawsFlown::Recorded)?;
     let mut manifest = Manifest::new(identity.clone(), command_line, &scenario_toml);
     manifest.write(out)?;
     let md = merged_metadata(

@@ -175,14 +175,15 @@ pub fn compare(
     (batch_cases, resume, overwrite): (usize, bool, bool),
     report: ReportArgs,
 ) -> CliResult {
-    let s = load(sc)?;
+    let modes: Vec<String> = modes.split(',').map(|m| m.trim().to_string()).collect();
+    let flown = aerocap::scenario::LawsFlown::Modes(&modes);
+    let s = aerocap::setup::load_flying(sc.scenario.as_deref(), &sc.sets, flown)?;
     let mut opts = McOptions::new(out.to_path_buf(), cases, seed);
     opts.batch_cases = batch_cases;
     opts.resume = resume;
     opts.overwrite = overwrite;
     opts.progress = report.progress()?;
     opts.command_line = command_line();
-    let modes: Vec<String> = modes.split(',').map(|m| m.trim().to_string()).collect();
     let r = campaign::compare(&s, &modes, &opts)?;
     if report.json {
         return print_json(&r);

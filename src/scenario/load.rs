@@ -1,4 +1,4 @@
-use super::{validate::validate, Scenario, ScenarioError};
+use super::{user_keys::LawsFlown, validate::validate, Scenario, ScenarioError};
 use crate::files::read_text_capped;
 use serde::de::DeserializeOwned;
 use std::path::Path;
@@ -11,6 +11,15 @@ pub const MAX_SCENARIO_FILE_BYTES: u64 = 64 << 20;
 
 /// Read an optional scenario file, merge it over the defaults and apply `--set` overrides.
 pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Scenario, ScenarioError> {
+    load_flying(path, sets, LawsFlown::Mode)
+}
+
+/// [`load`] for the laws `flown`.
+pub fn load_flying(
+    path: Option<&Path>,
+    sets: &[String],
+    flown: LawsFlown<'_>,
+) -> Result<Scenario, ScenarioError> {
     let user =
         match path {
             Some(p) => Some(read_text_capped(p, MAX_SCENARIO_FILE_BYTES).map_err(|e| {
@@ -21,7 +30,7 @@ pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Scenario, ScenarioEr
             })?),
             None => None,
         };
-    parse_with_overrides(user.as_deref(), sets)
+    parse_flying(user.as_deref(), sets, flown)
 }
 
 fn parse_table(text: &str) -> Result<toml::Table, ScenarioError> {
@@ -107,10 +116,20 @@ fn planet_layer(name: &str) -> Result<toml::Table, ScenarioError> {
 }
 
 /// Defaults <- planet file (`planet.name`) <- user TOML text <- overrides, then type and
-/// range checks.
+/// range checks; the scenario flies the law `guidance.mode` names.
 pub fn parse_with_overrides(
     user_toml: Option<&str>,
     sets: &[String],
+) -> Result<Scenario, ScenarioError> {
+    parse_flying(user_toml, sets, LawsFlown::Mode)
+}
+
+/// [`parse_with_overrides`] for the laws `flown` (a key of another law's table the user set
+/// is an error).
+pub fn parse_flying(
+    user_toml: Option<&str>,
+    sets: &[String],
+    flown: LawsFlown<'_>,
 ) -> Result<Scenario, ScenarioError> {
     let mut base = defaults()?;
     let user = user_toml.map(parse_table).transpose()?;
@@ -133,7 +152,7 @@ pub fn parse_with_overrides(
         p.insert("name".into(), toml::Value::String(name.clone()));
     }
     let scenario = scenario_from_table(base)?;
-    user_keys.check(&scenario, &layered)?;
+    user_keys.check(&scenario, &layered, flown)?;
     validate(&scenario)?;
     Ok(scenario)
 }

@@ -15,11 +15,11 @@ pub mod validate;
 pub use dispersions::{check_nominal, physical_ranges, PhysicalRange, MAX_TRUNCATED_FRACTION};
 pub use error::ScenarioError;
 pub use load::{
-    apply_override, from_table, load, parse_with_overrides, scenario_from_table,
-    DEFAULT_SCENARIO_TOML,
+    apply_override, from_table, load, load_flying, parse_flying, parse_with_overrides,
+    scenario_from_table, DEFAULT_SCENARIO_TOML,
 };
 pub use mode::{GuidanceMode, MODE_BANK_SCHEDULE, MODE_CONSTANT_BANK};
-pub use user_keys::SHALLOWEST_ENTRY_FPA_DEG;
+pub use user_keys::{LawsFlown, SHALLOWEST_ENTRY_FPA_DEG};
 pub use validate::validate;
 
 use serde::{Deserialize, Serialize};

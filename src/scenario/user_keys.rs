@@ -10,6 +10,19 @@ use std::collections::BTreeSet;
 /// is what an angle written in radians looks like (-0.19 rad = -10.9 deg).
 pub const SHALLOWEST_ENTRY_FPA_DEG: f64 = -1.0;
 
+/// Which laws a scenario is loaded to fly: a key of another law's table `[guidance.<law>]`
+/// cannot take effect and is an error when the user set it.
+#[derive(Debug, Clone, Copy)]
+pub enum LawsFlown<'a> {
+    /// The law `guidance.mode` names (none for the open-loop modes): every command but
+    /// `compare`.
+    Mode,
+    /// These modes (`compare --modes`), whatever `guidance.mode` says.
+    Modes(&'a [String]),
+    /// A scenario aerocap wrote (a manifest, a study's variant): no key is the user's.
+    Recorded,
+}
+
 /// The dotted keys of the user's layers.
 #[derive(Debug, Clone, Default)]
 pub struct UserKeys(BTreeSet<String>);
@@ -51,7 +64,13 @@ impl UserKeys {
     /// The user's keys against the scenario they make. `layered` is the default and planet
     /// layers: a key the user wrote with their value (a serialized scenario read back, as a
     /// manifest's or the study's) is not the user's choice.
-    pub fn check(&self, s: &Scenario, layered: &toml::Table) -> Result<(), ScenarioError> {
+    pub fn check(
+        &self,
+        s: &Scenario,
+        layered: &toml::Table,
+        flown: LawsFlown<'_>,
+    ) -> Result<(), ScenarioError> {
+        self.check_law_keys(s, layered, flown)?;
         let frame = match s.entry.frame {
             EntryFrame::Inertial => "inertial",
             EntryFrame::Relative => "relative",
@@ -104,6 +123,79 @@ impl UserKeys {
         }
         Ok(())
     }
+}
+
+impl UserKeys {
+    /// A key of `[guidance.<law>]` the user set to a value of their own while that law does
+    /// not fly.
+    fn check_law_keys(
+        &self,
+        s: &Scenario,
+        layered: &toml::Table,
+        flown: LawsFlown<'_>,
+    ) -> Result<(), ScenarioError> {
+        let mode_law: Vec<String> = s
+            .guidance
+            .mode
+            .law()
+            .map(str::to_string)
+            .into_iter()
+            .collect();
+        let (flown, compare): (&[String], bool) = match flown {
+            LawsFlown::Recorded => return Ok(()),
+            LawsFlown::Mode => (&mode_law, false),
+            LawsFlown::Modes(m) => (m, true),
+        };
+        for key in &self.0 {
+            let mut parts = key.split('.');
+            let (Some("guidance"), Some(law)) = (parts.next(), parts.next()) else {
+                continue;
+            };
+            let rest: Vec<&str> = parts.collect();
+            let Some(table) = s.guidance.laws.get(law) else {
+                continue;
+            };
+            if rest.is_empty() || flown.iter().any(|m| m == law) {
+                continue;
+            }
+            let default = layered
+                .get("guidance")
+                .and_then(|g| g.get(law))
+                .and_then(|t| lookup(t, &rest));
+            if lookup(table, &rest) == default {
+                continue;
+            }
+            let (flying, fix) = match (flown, compare) {
+                (many, true) => (
+                    format!("--modes {}", many.join(",")),
+                    format!("add {law} to --modes"),
+                ),
+                ([], _) => (
+                    format!(
+                        "guidance.mode = \"{}\" (open loop)",
+                        s.guidance.mode.as_str()
+                    ),
+                    format!("set guidance.mode = \"{law}\""),
+                ),
+                (many, _) => (
+                    format!("guidance.mode = \"{}\"", many.join(",")),
+                    format!("set guidance.mode = \"{law}\""),
+                ),
+            };
+            return Err(ScenarioError::Type {
+                field: key.clone(),
+                message: format!(
+                    "has no effect with {flying}: [guidance.{law}] is read only when {law} flies; {fix} to fly it"
+                ),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The value at the dotted path `rest` below `t`.
+fn lookup<'a>(t: &'a toml::Value, rest: &[&str]) -> Option<&'a toml::Value> {
+    rest.iter().try_fold(t, |v, k| v.get(*k))
 }
 
 /// The text value of `section.name` in the default and planet layers.

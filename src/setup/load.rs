@@ -3,7 +3,7 @@
 //! flies. Every command and the Python binding load scenarios through these.
 
 use crate::guidance::registry::{self, LawContext};
-use crate::scenario::{self, Scenario, ScenarioError};
+use crate::scenario::{self, LawsFlown, Scenario, ScenarioError};
 use std::path::Path;
 
 /// Every law table of `s` checked by its law (the law `guidance.mode` names with the
@@ -33,7 +33,16 @@ pub fn validate(s: &Scenario) -> Result<(), ScenarioError> {
 
 /// [`scenario::load`] (defaults <- planet <- file <- `--set`), checked in full.
 pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Scenario, ScenarioError> {
-    let s = scenario::load(path, sets)?;
+    load_flying(path, sets, LawsFlown::Mode)
+}
+
+/// [`load`] for the laws `flown` ([`LawsFlown`]).
+pub fn load_flying(
+    path: Option<&Path>,
+    sets: &[String],
+    flown: LawsFlown<'_>,
+) -> Result<Scenario, ScenarioError> {
+    let s = scenario::load_flying(path, sets, flown)?;
     check_law_tables(&s)?;
     Ok(s)
 }
@@ -43,7 +52,16 @@ pub fn parse_with_overrides(
     text: Option<&str>,
     sets: &[String],
 ) -> Result<Scenario, ScenarioError> {
-    let s = scenario::parse_with_overrides(text, sets)?;
+    parse_flying(text, sets, LawsFlown::Mode)
+}
+
+/// [`parse_with_overrides`] for the laws `flown`.
+pub fn parse_flying(
+    text: Option<&str>,
+    sets: &[String],
+    flown: LawsFlown<'_>,
+) -> Result<Scenario, ScenarioError> {
+    let s = scenario::parse_flying(text, sets, flown)?;
     check_law_tables(&s)?;
     Ok(s)
 }

@@ -16,7 +16,10 @@ pub mod reserve;
 
 pub use case::{bank_program, case_from_entry, case_from_scenario};
 pub use error::{SetupError, TableFileError};
-pub use load::{check_law_tables, load, parse_with_overrides, scenario_from_table, validate};
+pub use load::{
+    check_law_tables, load, load_flying, parse_flying, parse_with_overrides, scenario_from_table,
+    validate,
+};
 
 use crate::engine::{RunConfig, TargetPlane};
 use crate::scenario::{AtmosphereKind, HeatingKind, Scenario, TargetPlaneKind};

@@ -39,7 +39,11 @@ fn with(s: &Scenario, sets: &[String]) -> Result<Scenario, StudyError> {
         apply_override(&mut t, a)?;
     }
     let text = toml::to_string(&t)?;
-    Ok(crate::setup::parse_with_overrides(Some(&text), &[])?)
+    Ok(crate::setup::parse_flying(
+        Some(&text),
+        &[],
+        crate::scenario::LawsFlown::Recorded,
+    )?)
 }
 
 fn config_name(ld: f64, beta: f64) -> String {

@@ -391,6 +391,39 @@ fn cli_inputs_that_cannot_take_effect_or_look_wrong_are_refused() {
     assert!(e.contains("did you mean \"fnpag\""), "{e}");
     let e = err(&["simulate", "--set", "planet.name=nepture"]);
     assert!(e.contains("did you mean \"neptune\""), "{e}");
+    // A law table's key while another law flies: refused in simulate (PredGuid flies by
+    // default) and in compare when no mode of --modes reads it; taken where its law flies.
+    let sigma0 = "guidance.fnpag.sigma0_deg=30";
+    let e = err(&["simulate", "--set", sigma0]);
+    assert!(
+        e.contains("guidance.fnpag.sigma0_deg: has no effect with guidance.mode = \"predguid\""),
+        "{e}"
+    );
+    let e = err(&[
+        "compare",
+        "--modes",
+        "predguid,constant-bank",
+        "--set",
+        sigma0,
+        "--out",
+        "/nonexistent/x",
+    ]);
+    assert!(e.contains("add fnpag to --modes"), "{e}");
+    let flies = |args: &[&str]| {
+        let o = bin().args(args).output().unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    };
+    flies(&["simulate", "--set", "guidance.mode=fnpag", "--set", sigma0]);
+    // The printed scenario carries every law's table at its defaults: read back, it flies.
+    let printed = bin().arg("scenario").output().unwrap();
+    let file = std::env::temp_dir().join(format!("aerocap-printed-{}.toml", std::process::id()));
+    std::fs::write(&file, &printed.stdout).unwrap();
+    flies(&["simulate", "--scenario", file.to_str().unwrap()]);
+    let _ = std::fs::remove_file(&file);
 }
 
 /// Issue 24: compare's progress lines name the law they count, and a line before the first

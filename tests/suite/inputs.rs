@@ -137,7 +137,10 @@ fn validation_bad_inputs_are_named() {
         ),
         (&["sim.threads=-1"], None, "sim.threads", "invalid value"),
         (
-            &["guidance.fnpag.predictor.floor_altitude_km=131.1"],
+            &[
+                "guidance.mode=fnpag",
+                "guidance.fnpag.predictor.floor_altitude_km=131.1",
+            ],
             None,
             "guidance.fnpag.predictor.floor_altitude_km",
             "below atmosphere.interface_altitude_km",
