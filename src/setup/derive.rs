@@ -184,11 +184,9 @@ fn derive_all(
                         key,
                         alt,
                         format!(
-                            "{alt}: with it {} of {} stress cases match, against {} of {} with {} = {} (src/setup/reserve.rs)",
-                            v.matched,
-                            v.cases,
-                            verdict.matched,
-                            verdict.cases,
+                            "{alt}: with it {}, against {} with {} = {} (src/setup/reserve.rs)",
+                            v.tally(),
+                            verdict.tally(),
                             key,
                             derived.get(key).unwrap_or(f64::NAN)
                         ),

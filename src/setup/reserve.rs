@@ -24,7 +24,7 @@ use super::case_from_scenario;
 use super::derive::build;
 use super::SetupError;
 use crate::engine::{
-    run_batch, CaseSpec, DensityStep, Outcome, RowSink, RunConfig, SinkError, SinkHandle,
+    run_batch, CaseSpec, DensityStep, Outcome, RowSink, RunConfig, SinkError, SinkHandle, Summary,
     TrajectoryRow,
 };
 use crate::guidance::derived::Derived;
@@ -299,6 +299,15 @@ impl Verdict {
     pub fn passes(&self) -> bool {
         self.switch_s.is_some() && self.matched == self.cases
     }
+    /// "m of n stress cases match", or that the nominal case missed (its stresses unflown).
+    pub fn tally(&self) -> String {
+        match self.first_miss.as_deref() {
+            Some(m) if self.cases == 1 && m.starts_with("nominal") => {
+                "none: the nominal case misses (its stress cases not flown)".to_string()
+            }
+            _ => format!("{} of {} stress cases match", self.matched, self.cases),
+        }
+    }
 }
 
 pub(crate) fn check(
@@ -326,6 +335,16 @@ pub(crate) fn check(
             switch_s: None,
         });
     };
+    if out.summary.outcome != Outcome::TargetMatch {
+        // A candidate that misses its nominal case fails whatever its stress cases do: they
+        // are not flown (a scan where no bank matches costs one flight a bank, not 16).
+        return Ok(Verdict {
+            matched: 0,
+            cases: 1,
+            first_miss: Some(miss_text("nominal", &out.summary)),
+            switch_s: Some(t),
+        });
+    }
     let rows = leg_rows(s, &cfg, t);
     let cases = stresses(s, &cfg, &rows, t);
     let specs: Vec<CaseSpec> = cases.iter().map(|(_, c)| c.clone()).collect();
@@ -345,13 +364,7 @@ pub(crate) fn check(
         if o.summary.outcome == Outcome::TargetMatch {
             v.matched += 1;
         } else if v.first_miss.is_none() {
-            v.first_miss = Some(format!(
-                "{label}: {}{}",
-                o.summary.outcome.as_str(),
-                o.summary
-                    .apoapsis_altitude_km
-                    .map_or(String::new(), |a| format!(" at {a:.1} km"))
-            ));
+            v.first_miss = Some(miss_text(label, &o.summary));
         }
     }
     if std::env::var_os("AEROCAP_DEBUG_RESERVE").is_some() {
@@ -365,6 +378,17 @@ pub(crate) fn check(
         );
     }
     Ok(v)
+}
+
+/// "label: outcome at apoapsis km" of a case that did not match.
+fn miss_text(label: &str, summary: &Summary) -> String {
+    format!(
+        "{label}: {}{}",
+        summary.outcome.as_str(),
+        summary
+            .apoapsis_altitude_km
+            .map_or(String::new(), |a| format!(" at {a:.1} km"))
+    )
 }
 
 /// The plan bank of `spec` for scenario `s`, the rule's account of it, and the stress
@@ -415,9 +439,8 @@ pub fn search(
     let Some((good, good_v)) = last_pass else {
         let (x, v) = best.expect("scanned");
         let text = format!(
-            "no plan bank in [{a}, {b}] deg matches every stress case; {x} deg matches the most, {} of {} (first miss: {})",
-            v.matched,
-            v.cases,
+            "no plan bank in [{a}, {b}] deg matches every stress case; {x} deg matches the most ({}; first miss: {})",
+            v.tally(),
             v.first_miss.clone().unwrap_or_default()
         );
         return Ok((x, text, v));
