@@ -385,6 +385,14 @@ fn cli_inputs_that_cannot_take_effect_or_look_wrong_are_refused() {
         o.stdout
     };
     assert_eq!(json("Mars"), json("mars"));
+    // planet.name alone flies the planet's own arrival (it flew the Mars entry, 869 km below
+    // Neptune's interface, and crashed).
+    let neptune: serde_json::Value = serde_json::from_slice(&json("neptune")).unwrap();
+    assert_eq!(neptune["captured"], true, "{neptune}");
+    assert!(
+        neptune["apoapsis_altitude_km"].as_f64().unwrap() > 1000.0,
+        "{neptune}"
+    );
     let e = err(&["simulate", "--set", "entry.altitud_km=3"]);
     assert!(e.contains("did you mean \"altitude_km\""), "{e}");
     let e = err(&["simulate", "--set", "guidance.mode=fnpg"]);

@@ -337,3 +337,60 @@ fn regression_fnpag_matches_across_the_titan_corridor() {
         );
     }
 }
+
+/// Issue 24 ("Planets carry their entry"): `planet.name=X` alone flies X's default arrival,
+/// not the Mars entry below X's interface. The planet file's entry is its reference
+/// mission's (kept equal here), starts at X's interface, lies inside the default vehicle's
+/// theoretical corridor as the feasibility bisection computes it (full lift up reaching the
+/// target at the steep edge, full lift down at the shallow one: none in the bracket means
+/// the shallow edge is shallower than -0.5 deg), aims at an orbit above the interface, and
+/// the default law flies it to a captured orbit.
+#[test]
+fn validation_planet_name_alone_flies_the_planets_arrival() {
+    use aerocap::corridor::feasibility::{feasibility, FeasibilityAxes, Speeds};
+    let references = [
+        ("venus", VENUS),
+        ("earth", EARTH),
+        (
+            "titan",
+            include_str!("../../data/scenarios/titan_reference.toml"),
+        ),
+        (
+            "uranus",
+            include_str!("../../data/scenarios/uranus_reference.toml"),
+        ),
+        (
+            "neptune",
+            include_str!("../../data/scenarios/neptune_reference.toml"),
+        ),
+    ];
+    for (name, reference) in references {
+        let s = scenario(&[&format!("planet.name={name}")]);
+        let r = parse_with_overrides(Some(reference), &[]).unwrap();
+        assert_eq!(s.entry, r.entry, "{name}: the reference mission's entry");
+        assert_eq!(s.target, r.target, "{name}: the reference mission's orbit");
+        let interface_km = s.atmosphere.interface_altitude_km;
+        assert_eq!(s.entry.altitude_km, interface_km, "{name}");
+        assert!(s.target.periapsis_altitude_km > interface_km, "{name}");
+        let v = s.entry.inertial_speed_km_s.unwrap();
+        let axes = FeasibilityAxes::new(
+            &s,
+            Speeds::Interface(vec![v]),
+            vec![s.vehicle.lift_to_drag],
+            vec![s.vehicle.ballistic_coefficient_kg_m2],
+        );
+        let c = &feasibility(&s, &axes, (-89.0, -0.5), 0.01).unwrap()[0].corridor;
+        let fpa = s.entry.flight_path_angle_deg;
+        let steep = c.fpa_undershoot_deg.expect("a steep edge in the bracket");
+        assert!(
+            fpa > steep,
+            "{name}: {fpa} deg steeper than the corridor's {steep}"
+        );
+        if let Some(shallow) = c.fpa_overshoot_deg {
+            assert!(fpa < shallow, "{name}: {fpa} deg shallower than {shallow}");
+        }
+        let out = run(&s, false).summary;
+        assert!(out.captured, "{name}: {:?}", out.outcome);
+        assert!(out.apoapsis_altitude_km.unwrap() > interface_km, "{name}");
+    }
+}
