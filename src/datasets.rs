@@ -139,7 +139,7 @@ pub fn markdown() -> String {
         Some(CORRIDOR),
     );
     section::<()>(&mut o, "feasibility.parquet (`aerocap feasibility`)",
-        "One row per (speed, L/D, ballistic coefficient) point, speed-major: `v_infinity_km_s` (with\n`--v-infinity`), `entry_speed_km_s` (the scenario's entry frame, in the metadata\n`aerocap:entry_frame`), `lift_to_drag`, `ballistic_coefficient_kg_m2`,\n`theoretical_fpa_undershoot_deg` / `_overshoot_deg` / `theoretical_width_deg`,\n`constrained_fpa_steep_deg` / `constrained_width_deg` (within the load limits), and along each\nlimiting trajectory (full lift up at the undershoot, full lift down at the overshoot)\n`peak_g_load_*`, `peak_heat_flux_w_cm2_*`, `heat_load_kj_cm2_*` (suffixes `undershoot`,\n`overshoot`), all float64; null where the bracket holds no root.",
+        "One row per (speed, L/D, ballistic coefficient) point, speed-major: `v_infinity_km_s` (with\n`--v-infinity`), `entry_speed_km_s` (the scenario's entry frame, in the metadata\n`aerocap.entry_frame`), `lift_to_drag`, `ballistic_coefficient_kg_m2`,\n`theoretical_fpa_undershoot_deg` / `_overshoot_deg` / `theoretical_width_deg`,\n`constrained_fpa_steep_deg` / `constrained_width_deg` (within the load limits), and along each\nlimiting trajectory (full lift up at the undershoot, full lift down at the overshoot)\n`peak_g_load_*`, `peak_heat_flux_w_cm2_*`, `heat_load_kj_cm2_*` (suffixes `undershoot`,\n`overshoot`), all float64; null where the bracket holds no root.",
         None);
     section(
         &mut o,

@@ -16,9 +16,9 @@ pub const GRID_POINT: &[Field<GridCase>] = &[
         |c: &GridCase| c.0,
     ),
     Field::f64(
-        "inertial_speed_km_s",
+        "entry_speed_km_s",
         "km/s",
-        "entry speed of the case (of the scenario's `entry.frame`)",
+        "entry speed of the case, as the scenario's `entry.frame` reads it (metadata `aerocap.entry_frame`)",
         |c: &GridCase| Some(c.1.speed_km_s),
     ),
     Field::f64(
@@ -46,7 +46,7 @@ macro_rules! theo {
 }
 
 pub const CORRIDOR: &[Field<CorridorRow>] = &[
-    Field::f64("speed_km_s", "km/s", "grid speed", |r: &CorridorRow| Some(r.band.speed_km_s)),
+    Field::f64("entry_speed_km_s", "km/s", "grid speed (the scenario's `entry.frame`, metadata `aerocap.entry_frame`)", |r: &CorridorRow| Some(r.band.speed_km_s)),
     Field::f64("capturable_fpa_steep_deg", "deg", "steep end of the widest band of consecutive grid angles giving target match (null: none)", |r: &CorridorRow| r.band.fpa_steep_deg),
     Field::f64("capturable_fpa_shallow_deg", "deg", "shallow end of that band (null: none)", |r: &CorridorRow| r.band.fpa_shallow_deg),
     Field::f64("capturable_width_deg", "deg", "shallow - steep (0 when none)", |r: &CorridorRow| Some(r.band.width_deg)),

@@ -20,8 +20,8 @@ pub fn write_feasibility(
     let cols = feasibility_columns(axes, pts);
     let mut md = crate::output::standard_metadata(&s.to_toml(), command_line);
     md.push((
-        "aerocap:entry_frame".into(),
-        format!("{:?}", s.entry.frame).to_lowercase(),
+        crate::scenario::ENTRY_FRAME_METADATA_KEY.into(),
+        s.entry.frame.name().into(),
     ));
     crate::output::write_parquet_atomic(&dir.join("feasibility.parquet"), cols, &md)?;
     let stems = charts(dir, s, axes, pts)?;
@@ -46,10 +46,9 @@ fn charts(
         .v_infinity_km_s
         .clone()
         .unwrap_or_else(|| axes.speeds_km_s.clone());
-    let frame = format!("{:?}", s.entry.frame).to_lowercase();
     let x_desc = match axes.v_infinity_km_s {
         Some(_) => "arrival v-infinity [km/s]".to_string(),
-        None => format!("entry speed ({frame} frame) [km/s]"),
+        None => s.entry.frame.speed_axis_label(),
     };
     let mut stems = vec![];
     if xs.len() < 2 || nl < 2 {

@@ -111,13 +111,17 @@ pub fn write_corridor(
     title: &str,
     map_stem: &str,
 ) -> Result<(), CampaignError> {
-    let md = standard_metadata(&s.to_toml(), command_line);
+    let mut md = standard_metadata(&s.to_toml(), command_line);
+    md.push((
+        crate::scenario::ENTRY_FRAME_METADATA_KEY.into(),
+        s.entry.frame.name().into(),
+    ));
     write_parquet_atomic(&dir.join("cases.parquet"), cases_columns(run), &md)?;
     write_parquet_atomic(&dir.join("corridor.parquet"), corridor_columns(run), &md)?;
     let refs: Vec<&Summary> = run.summaries.iter().collect();
     Ok(super::map::corridor_map(
         &dir.join(map_stem),
-        title,
+        (title, &s.entry.frame.speed_axis_label()),
         &run.points,
         &refs,
         &run.theoretical,

@@ -70,7 +70,7 @@ fn step_of(mut v: Vec<f64>) -> f64 {
 
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    title: &str,
+    (title, speed_label): (&str, &str),
     pts: &[GridPoint],
     sums: &[&Summary],
     theoretical: &[TheoreticalCorridor],
@@ -99,8 +99,10 @@ fn draw<DB: DrawingBackend>(
         .map_err(e)?;
     chart
         .configure_mesh()
+        .x_label_formatter(&crate::plots::tick_label)
+        .y_label_formatter(&crate::plots::tick_label)
         .x_desc("entry flight-path angle [deg]")
-        .y_desc("entry inertial speed [km/s]")
+        .y_desc(speed_label)
         .disable_mesh()
         .draw()
         .map_err(e)?;
@@ -177,7 +179,7 @@ fn draw_legend<DB: DrawingBackend>(
 /// Write `<stem>.svg` and `<stem>.png`.
 pub fn corridor_map(
     stem: &Path,
-    title: &str,
+    (title, speed_label): (&str, &str),
     pts: &[GridPoint],
     sums: &[&Summary],
     theoretical: &[TheoreticalCorridor],
@@ -185,7 +187,7 @@ pub fn corridor_map(
     crate::plots::svg_and_png(
         stem,
         (900, 520),
-        |r| draw(r, title, pts, sums, theoretical),
-        |r| draw(r, title, pts, sums, theoretical),
+        |r| draw(r, (title, speed_label), pts, sums, theoretical),
+        |r| draw(r, (title, speed_label), pts, sums, theoretical),
     )
 }

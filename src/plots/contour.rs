@@ -134,6 +134,8 @@ fn draw<DB: DrawingBackend>(
         .map_err(e)?;
     chart
         .configure_mesh()
+        .x_label_formatter(&crate::plots::tick_label)
+        .y_label_formatter(&crate::plots::tick_label)
         .x_desc(text.x_desc)
         .y_desc(text.y_desc)
         .disable_mesh()

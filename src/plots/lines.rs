@@ -69,6 +69,8 @@ fn draw<DB: DrawingBackend>(
         .map_err(e)?;
     chart
         .configure_mesh()
+        .x_label_formatter(&crate::plots::tick_label)
+        .y_label_formatter(&crate::plots::tick_label)
         .x_desc(xl)
         .y_desc(yl)
         .draw()

@@ -21,6 +21,22 @@ pub fn scenario_caption(s: &crate::scenario::Scenario) -> String {
         s.target.periapsis_altitude_km
     )
 }
+/// A tick label as a person writes the number: "400", "0.25", "-12.5", not "400.0" or
+/// "0.30000000000000004" (six decimals at most, trailing zeros dropped; scientific below
+/// 1e-4).
+pub fn tick_label(v: &f64) -> String {
+    let v = *v;
+    if v != 0.0 && v.abs() < 1e-4 {
+        return format!("{v:e}");
+    }
+    let text = format!("{v:.6}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    match text {
+        "-0" => "0".to_string(),
+        t => t.to_string(),
+    }
+}
+
 pub use lines::{line_plot, scatter_plot, Series};
 pub use tornado::{tornado, TornadoRow};
 // PlotError and PlotResult are defined below.
@@ -144,6 +160,24 @@ pub fn svg_and_png(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 24 ("clean tick labels"): the labels plotters printed as "400.0".
+    #[test]
+    fn regression_tick_labels_read_as_written() {
+        let cases = [
+            (400.0, "400"),
+            (0.25, "0.25"),
+            (-12.5, "-12.5"),
+            (0.1 + 0.2, "0.3"),
+            (-0.0, "0"),
+            (0.0, "0"),
+            (430000.0, "430000"),
+            (2.5e-5, "2.5e-5"),
+        ];
+        for (v, want) in cases {
+            assert_eq!(tick_label(&v), want, "{v}");
+        }
+    }
 
     /// Issue 23, finding 9: a full disk while plotting reads as the I/O error with the file,
     /// not the bitmap backend's Debug text (`IOError(Os { code: 28, ... })`).

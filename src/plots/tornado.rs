@@ -56,6 +56,7 @@ fn draw<DB: DrawingBackend>(
         .map_err(e)?;
     chart
         .configure_mesh()
+        .x_label_formatter(&super::tick_label)
         .x_desc(x_desc)
         .disable_y_axis()
         .disable_y_mesh()

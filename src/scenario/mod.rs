@@ -219,6 +219,24 @@ pub enum EntryFrame {
     Thesis,
 }
 
+impl EntryFrame {
+    /// The name `entry.frame` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            EntryFrame::Inertial => "inertial",
+            EntryFrame::Relative => "relative",
+            EntryFrame::Thesis => "thesis",
+        }
+    }
+    /// An axis label of the entry speed as this frame reads it.
+    pub fn speed_axis_label(self) -> String {
+        format!("entry speed ({} frame) [km/s]", self.name())
+    }
+}
+
+/// The metadata key of the entry frame in the datasets with an entry-speed column.
+pub const ENTRY_FRAME_METADATA_KEY: &str = "aerocap.entry_frame";
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Entry {

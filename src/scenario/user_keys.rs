@@ -71,11 +71,7 @@ impl UserKeys {
         flown: LawsFlown<'_>,
     ) -> Result<(), ScenarioError> {
         self.check_law_keys(s, layered, flown)?;
-        let frame = match s.entry.frame {
-            EntryFrame::Inertial => "inertial",
-            EntryFrame::Relative => "relative",
-            EntryFrame::Thesis => "thesis",
-        };
+        let frame = s.entry.frame.name();
         let (flown, other) = match s.entry.frame {
             EntryFrame::Relative => ("entry.relative_speed_km_s", "entry.inertial_speed_km_s"),
             _ => ("entry.inertial_speed_km_s", "entry.relative_speed_km_s"),

@@ -30,7 +30,7 @@ with tempfile.TemporaryDirectory() as d:
     cases = pq.read_table(d / "corr" / "cases.parquet")
     df = cases.to_pandas()
     check("corridor rows", len(df) == 3 * 11, len(df))
-    for col, dtype in [("case_id", "uint64"), ("inertial_speed_km_s", "float64"), ("flight_path_angle_deg", "float64"),
+    for col, dtype in [("case_id", "uint64"), ("entry_speed_km_s", "float64"), ("flight_path_angle_deg", "float64"),
                        ("captured", "bool"), ("apoapsis_altitude_km", "float64"), ("dv_total_m_s", "float64"),
                        ("peak_g_load", "float64"), ("bank_reversals", "uint64")]:
         check(f"corridor column {col} is {dtype}", col in df and str(df[col].dtype) == dtype, str(df[col].dtype) if col in df else "missing")

@@ -309,3 +309,65 @@ fn cli_simulate_plots_draw_the_histories_naming_the_law() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--out"));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Issue 24 ("Names say what they hold"): in the relative frame the corridor's speed columns
+/// hold relative speeds and say so: `entry_speed_km_s` (cases and corridor) equals the grid's
+/// speeds as written, the frame is in each file's metadata (`aerocap.entry_frame`) and the
+/// map's speed axis names it (it read "entry inertial speed" over relative speeds).
+#[test]
+fn cli_corridor_speed_columns_name_their_frame() {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    let d = tmpdir("corridor-frame");
+    let o = aerocap(&[
+        "corridor",
+        "--quiet",
+        "--set",
+        "entry.frame=relative",
+        "--set",
+        "entry.relative_speed_km_s=5.8",
+        "--speeds",
+        "5.5:6.0:0.5",
+        "--fpas",
+        "-13:-12:1",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for (file, rows) in [("cases.parquet", 4), ("corridor.parquet", 2)] {
+        let path = d.join(file);
+        let speeds = aerocap::output::read_f64(&path, &["entry_speed_km_s"]).unwrap();
+        let mut got: Vec<f64> = speeds[0].iter().map(|v| v.unwrap()).collect();
+        got.dedup();
+        assert_eq!(got, vec![5.5, 6.0], "{file}");
+        assert_eq!(speeds[0].len(), rows, "{file}");
+        let r = SerializedFileReader::new(std::fs::File::open(&path).unwrap()).unwrap();
+        let kv = r
+            .metadata()
+            .file_metadata()
+            .key_value_metadata()
+            .unwrap()
+            .clone();
+        let frame = kv.iter().find(|k| k.key == "aerocap.entry_frame");
+        assert_eq!(
+            frame.and_then(|k| k.value.as_deref()),
+            Some("relative"),
+            "{file}"
+        );
+    }
+    let svg = std::fs::read_to_string(d.join("corridor_map.svg")).unwrap();
+    assert!(
+        svg.contains("entry speed (relative frame) [km/s]"),
+        "map axis"
+    );
+    assert!(!svg.contains("inertial speed"), "map axis");
+    // Clean tick labels: the numbers as written ("6", not "6.0").
+    let ticks: Vec<&str> = svg
+        .split("</text>")
+        .filter_map(|t| t.rsplit('>').next().map(str::trim))
+        .filter(|t| t.parse::<f64>().is_ok())
+        .collect();
+    assert!(ticks.len() >= 4, "{ticks:?}");
+    assert!(ticks.iter().all(|t| !t.ends_with(".0")), "{ticks:?}");
+    assert!(ticks.contains(&"-13") && ticks.contains(&"6"), "{ticks:?}");
+    let _ = std::fs::remove_dir_all(&d);
+}
