@@ -30,6 +30,10 @@ __all__ = [
     "montecarlo_summary",
     "run_cases",
     "categorical",
+    "feasibility",
+    "aim",
+    "compare",
+    "sensitivity",
     "Progress",
     "__version__",
     "BUILD_COMMIT",
@@ -117,18 +121,55 @@ def _command(name: str, **kw: Any) -> str:
 
 
 def scenario(scenario: ScenarioLike = None, overrides: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
-    """The effective scenario (embedded defaults <- ``scenario`` <- ``overrides``) as a dict."""
+    """The effective scenario (embedded defaults <- ``scenario`` <- ``overrides``) as a dict.
+
+    Parameters
+    ----------
+    scenario : a TOML file path, TOML text or a dict of sections (None: the embedded
+        thesis baseline); keys carry their unit in their name (``altitude_km``, ``_deg``).
+    overrides : ``{"section.key": value}``, as ``--set`` (numbers in the key's unit).
+
+    Returns
+    -------
+    dict of sections, as ``aerocap scenario`` prints them (each key's unit in its name).
+    """
     return json.loads(_native.scenario_json(_scenario_text(scenario), _sets(overrides)))
 
 
 def simulate(scenario: ScenarioLike = None, overrides: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
-    """Fly the scenario's case; the summary of ``aerocap simulate --json``."""
+    """Fly the scenario's case: the summary of ``aerocap simulate --json``.
+
+    Parameters
+    ----------
+    scenario : a TOML file path, TOML text or a dict of sections (None: the embedded
+        thesis baseline); keys carry their unit in their name (``altitude_km``, ``_deg``).
+    overrides : ``{"section.key": value}``, as ``--set`` (numbers in the key's unit).
+
+    Returns
+    -------
+    dict: ``outcome``, ``captured``, ``apoapsis_altitude_km``, ``periapsis_altitude_km``,
+    ``inclination_deg``, ``exit_time_s``, ``peak_g_load`` (Earth g), ``peak_heat_flux_w_cm2``,
+    ``heat_load_kj_cm2``, ``dv_total_m_s``, ... (units in the names; docs/datasets.md).
+    """
     summary, _ = _native.simulate(_scenario_text(scenario), _sets(overrides), False, "")
     return json.loads(summary)
 
 
 def trajectory(scenario: ScenarioLike = None, overrides: Optional[Mapping[str, Any]] = None) -> pa.Table:
-    """Fly the scenario's case; every step, the rows of ``simulate --out``'s trajectory.parquet."""
+    """Fly the scenario's case and return every step: the rows of ``simulate --out``'s
+    trajectory.parquet.
+
+    Parameters
+    ----------
+    scenario : a TOML file path, TOML text or a dict of sections (None: the embedded
+        thesis baseline); keys carry their unit in their name (``altitude_km``, ``_deg``).
+    overrides : ``{"section.key": value}``, as ``--set`` (numbers in the key's unit).
+
+    Returns
+    -------
+    pyarrow.Table, one row per 0.5 s step (``sim.step_s``): ``time_s``, ``altitude_km``,
+    ``bank_deg``, ``heat_load_kj_cm2``, ``lateral_speed_km_s``, ... (units in the names).
+    """
     cmd = _command("trajectory", overrides=overrides)
     _, batch = _native.simulate(_scenario_text(scenario), _sets(overrides), True, cmd)
     return pa.Table.from_batches([batch])
@@ -141,9 +182,23 @@ def corridor(
     overrides: Optional[Mapping[str, Any]] = None,
     theoretical_tol_deg: float = 0.001,
 ) -> Tuple[pa.Table, pa.Table]:
-    """The corridor map over entry speed x flight-path angle: ``(cases, corridor)``, the
-    tables of ``aerocap corridor --speeds A:B:STEP --fpas A:B:STEP``. ``speeds`` and ``fpas``
-    are ``(start, stop, step)`` (km/s, deg) or the CLI's ``"A:B:STEP"``."""
+    """The corridor map over entry speed x flight-path angle, as ``aerocap corridor
+    --speeds A:B:STEP --fpas A:B:STEP``.
+
+    Parameters
+    ----------
+    speeds : ``(start, stop, step)`` in km/s (the scenario's ``entry.frame``) or ``"A:B:STEP"``.
+    fpas : ``(start, stop, step)`` entry flight-path angles in deg, or ``"A:B:STEP"``.
+    scenario : a TOML file path, TOML text or a dict of sections (None: the embedded
+        thesis baseline); keys carry their unit in their name (``altitude_km``, ``_deg``).
+    overrides : ``{"section.key": value}``, as ``--set`` (numbers in the key's unit).
+    theoretical_tol_deg : bisection tolerance of the theoretical corridor, deg.
+
+    Returns
+    -------
+    ``(cases, corridor)``: one row per grid case (``entry_speed_km_s``,
+    ``flight_path_angle_deg``, the summary columns) and one per speed (band edges in deg).
+    """
     v, f = _range("speeds", speeds), _range("fpas", fpas)
     cmd = _command("corridor", speeds=v, fpas=f, overrides=overrides)
     cases, corr = _native.corridor(
@@ -187,7 +242,16 @@ def _progress_callback(progress: Progress, total: int) -> Tuple[Optional[Callabl
 
 def categorical(table: pa.Table) -> pa.Table:
     """``table`` with its ``outcome`` column dictionary-encoded (a pandas ``category``); the
-    CLI's Parquet files hold it as text, with the same values."""
+    CLI's Parquet files hold it as text, with the same values.
+
+    Parameters
+    ----------
+    table : a pyarrow.Table with an ``outcome`` text column (other tables are returned as is).
+
+    Returns
+    -------
+    pyarrow.Table, the same columns (units unchanged) with ``outcome`` a dictionary column.
+    """
     i = table.schema.get_field_index("outcome")
     if i < 0 or not pa.types.is_string(table.schema.field(i).type):
         return table
@@ -222,7 +286,23 @@ def montecarlo_summary(
     progress: Progress = None,
 ) -> Tuple[pa.Table, Dict[str, Any]]:
     """As :func:`montecarlo`, returning ``(table, summary)``; ``summary`` equals the CLI's
-    summary.json for the same campaign."""
+    summary.json for the same campaign.
+
+    Parameters
+    ----------
+    cases : number of dispersed cases (an integer, 1 or more).
+    seed : the campaign's seed (same seed, same draws, bit for bit).
+    scenario : a TOML file path, TOML text or a dict of sections (None: the embedded
+        thesis baseline); keys carry their unit in their name (``altitude_km``, ``_deg``).
+    overrides : ``{"section.key": value}``, as ``--set`` (numbers in the key's unit).
+    shard : ``"K/M"``, the K-th of M shards (merge them as ``aerocap merge``), or None.
+    progress : as :data:`Progress`.
+
+    Returns
+    -------
+    ``(table, summary)``: the cases (units in the column names) and the statistics
+    (rates as fractions with their Clopper-Pearson bounds, delta-V in m/s, apoapsis in km).
+    """
     if not isinstance(cases, int) or isinstance(cases, bool):
         err = ScenarioError(f"cases = {cases!r}: allowed range 1 or more (an integer)")
         err.field, err.value = "cases", repr(cases)
@@ -250,7 +330,23 @@ def montecarlo(
     """A Monte Carlo of ``cases`` dispersed cases from ``seed``: the rows of
     ``aerocap montecarlo --cases N --seed S [--shard K/M]``'s cases.parquet (``outcome``
     dictionary-encoded: :func:`categorical`). Its statistics (the CLI's summary.json) come
-    with :func:`montecarlo_summary`; ``progress`` as :data:`Progress`."""
+    with :func:`montecarlo_summary`.
+
+    Parameters
+    ----------
+    cases : number of dispersed cases (an integer, 1 or more).
+    seed : the campaign's seed.
+    scenario : a TOML file path, TOML text or a dict of sections (None: the embedded
+        thesis baseline); keys carry their unit in their name (``altitude_km``, ``_deg``).
+    overrides : ``{"section.key": value}``, as ``--set`` (numbers in the key's unit).
+    shard : ``"K/M"`` or None.
+    progress : as :data:`Progress`.
+
+    Returns
+    -------
+    pyarrow.Table, one row per case: the draws (``entry_speed_km_s``, ``density_bias``, ...)
+    and the summary columns (units in the names; docs/datasets.md).
+    """
     return montecarlo_summary(cases, seed, scenario, overrides, shard, progress)[0]
 
 
@@ -275,10 +371,23 @@ def run_cases(
     overrides: Optional[Mapping[str, Any]] = None,
     progress: Progress = None,
 ) -> pa.Table:
-    """Fly one case per row of ``table`` (pandas, polars or pyarrow); columns are scenario
-    keys (``entry.flight_path_angle_deg``, ...; ``case_id`` is reserved: the row index is the
-    case id). The rows of ``aerocap run --cases FILE``'s cases.parquet (``outcome``
-    dictionary-encoded); ``progress`` as :data:`Progress`."""
+    """Fly one case per row of ``table``: the rows of ``aerocap run --cases FILE``'s
+    cases.parquet (``outcome`` dictionary-encoded).
+
+    Parameters
+    ----------
+    table : pandas, polars or pyarrow; columns are scenario keys in their units
+        (``entry.flight_path_angle_deg``, ``vehicle.lift_to_drag``, ...; ``case_id`` is
+        reserved: the row index is the case id).
+    scenario : a TOML file path, TOML text or a dict of sections (None: the embedded
+        thesis baseline); keys carry their unit in their name (``altitude_km``, ``_deg``).
+    overrides : ``{"section.key": value}``, as ``--set`` (numbers in the key's unit).
+    progress : as :data:`Progress`.
+
+    Returns
+    -------
+    pyarrow.Table, one row per input row with the summary columns (units in the names).
+    """
     cmd = _command("run_cases", overrides=overrides)
     c = _native.run_cases(
         _scenario_text(scenario), _sets(overrides), _to_batches(table), None, BATCH_CASES, cmd
@@ -296,10 +405,26 @@ def feasibility(
     fpa_bracket: Tuple[float, float] = (-89.0, -0.5),
     theoretical_tol_deg: float = 0.001,
 ) -> pa.Table:
-    """The feasibility chart's table, as ``aerocap feasibility``'s feasibility.parquet: the
-    theoretical corridor over ``speeds`` (interface, the scenario's entry frame) or
-    ``v_infinity`` (arrival, km/s) x ``lift_to_drag`` (x ``ballistic_coefficients``), each
-    ``(start, stop, step)`` or ``"A:B:STEP"``."""
+    """The feasibility chart's table, as ``aerocap feasibility``'s feasibility.parquet.
+
+    Parameters
+    ----------
+    lift_to_drag : ``(start, stop, step)`` of L/D (dimensionless) or ``"A:B:STEP"``.
+    speeds : interface speeds, km/s, in the scenario's entry frame (or give ``v_infinity``).
+    v_infinity : arrival hyperbolic excess speeds, km/s (vis-viva at the interface).
+    ballistic_coefficients : kg/m^2 (None: the scenario's).
+    scenario : a TOML file path, TOML text or a dict of sections (None: the embedded
+        thesis baseline); keys carry their unit in their name (``altitude_km``, ``_deg``).
+    overrides : ``{"section.key": value}``, as ``--set`` (numbers in the key's unit).
+    fpa_bracket : ``(lo, hi)`` entry angles the bisections search, deg.
+    theoretical_tol_deg : bisection tolerance, deg.
+
+    Returns
+    -------
+    pyarrow.Table, one row per point: ``theoretical_fpa_undershoot_deg`` /
+    ``_overshoot_deg`` / ``theoretical_width_deg`` (deg), and along each limiting trajectory
+    ``peak_g_load_*`` (Earth g), ``peak_heat_flux_w_cm2_*``, ``heat_load_kj_cm2_*``.
+    """
     v = None if v_infinity is None else _range("v_infinity", v_infinity)
     sp = None if speeds is None else _range("speeds", speeds)
     ld = _range("lift_to_drag", lift_to_drag)
@@ -321,8 +446,23 @@ def aim(
     candidates: int = 9,
     tol_deg: float = 0.01,
 ) -> Dict[str, Any]:
-    """Where to aim: ``aerocap aim``'s aim.json (the guided corridor, the candidates' Monte
-    Carlo rates on common draws, ``recommended_fpa_deg`` and its 3-sigma margins)."""
+    """Where to aim: ``aerocap aim``'s aim.json.
+
+    Parameters
+    ----------
+    scenario : a TOML file path, TOML text or a dict of sections (None: the embedded
+        thesis baseline); keys carry their unit in their name (``altitude_km``, ``_deg``).
+    overrides : ``{"section.key": value}``, as ``--set`` (numbers in the key's unit).
+    cases : Monte Carlo cases per candidate aim.
+    seed : the draws' seed (common to every candidate).
+    candidates : candidate aims spread over the guided corridor.
+    tol_deg : bisection tolerance of the guided corridor's edges, deg.
+
+    Returns
+    -------
+    dict: the guided and theoretical corridors' edges (deg), each candidate's target-match
+    rate (a fraction) with its bounds, ``recommended_fpa_deg`` and its 3-sigma margins (deg).
+    """
     return json.loads(
         _native.aim_json(_scenario_text(scenario), _sets(overrides), int(cases), int(seed), int(candidates), float(tol_deg))
     )
@@ -337,10 +477,24 @@ def compare(
     out: Optional[Union[str, os.PathLike]] = None,
 ) -> Tuple[Dict[str, pa.Table], Dict[str, Any]]:
     """The same Monte Carlo flown by each law of ``modes`` (common draws), as
-    ``aerocap compare --modes A,B --cases N --seed S``: ``({mode: cases table}, report)``,
-    the report being compare.json (each law's statistics with their confidence bounds, the
-    paired differences). The campaign directories go to ``out`` (kept), or to a temporary
-    directory that is removed."""
+    ``aerocap compare --modes A,B --cases N --seed S``.
+
+    Parameters
+    ----------
+    modes : guidance modes; the first is the reference of the paired differences.
+    cases : dispersed cases per law.
+    seed : the draws' seed (common to every law).
+    scenario : a TOML file path, TOML text or a dict of sections (None: the embedded
+        thesis baseline); keys carry their unit in their name (``altitude_km``, ``_deg``).
+    overrides : ``{"section.key": value}``, as ``--set`` (numbers in the key's unit).
+    out : directory for the laws' campaigns (kept), or None for a temporary one.
+
+    Returns
+    -------
+    ``({mode: cases table}, report)``: the report is compare.json (each law's rates as
+    fractions with their confidence bounds, paired delta-V differences in m/s, heat load in
+    kJ/cm^2).
+    """
     import pyarrow.parquet as pq
     import tempfile
 
@@ -372,6 +526,20 @@ def sensitivity(
     cases: int = 1000,
     seed: int = 1,
 ) -> Dict[str, Any]:
-    """What drives failure: ``aerocap sensitivity``'s sensitivity.json (rank correlations,
-    failure rate by decile, one-at-a-time campaigns)."""
+    """What drives failure: ``aerocap sensitivity``'s sensitivity.json.
+
+    Parameters
+    ----------
+    scenario : a TOML file path, TOML text or a dict of sections (None: the embedded
+        thesis baseline); keys carry their unit in their name (``altitude_km``, ``_deg``).
+    overrides : ``{"section.key": value}``, as ``--set`` (numbers in the key's unit).
+    cases : Monte Carlo cases.
+    seed : the draws' seed.
+
+    Returns
+    -------
+    dict: rank correlations (dimensionless) of each dispersion with failure and delta-V,
+    failure rate (a fraction) by decile of each draw, one-at-a-time campaigns (delta-V p99
+    in m/s).
+    """
     return json.loads(_native.sensitivity_json(_scenario_text(scenario), _sets(overrides), int(cases), int(seed)))

@@ -300,3 +300,20 @@ def test_outcome_is_categorical_and_progress_reports_each_part():
     assert calls[-1] == (2500, 2500) and all(total == 2500 for _, total in calls)
     # Off: no callback, the same rows.
     assert aerocap.montecarlo(2500, 5, progress=False).equals(t)
+
+
+def test_every_public_function_documents_its_parameters_and_units():
+    # Issue 24 ("docstrings with units on every function"): each public function's docstring
+    # has a Parameters and a Returns section, names every parameter, and states units where
+    # it takes or gives a physical value (km, deg, m/s, ...; "units in the names" counts).
+    import inspect
+    unit = re.compile(r"\b(km/s|km|deg|m/s|kg/m\^2|kJ/cm\^2|W/cm\^2|g)\b|units in the names|unit in its name|a fraction")
+    functions = [n for n in aerocap.__all__ if inspect.isfunction(getattr(aerocap, n))]
+    assert {"simulate", "corridor", "montecarlo", "feasibility", "aim", "compare"} <= set(functions)
+    for name in functions:
+        f = getattr(aerocap, name)
+        doc = inspect.getdoc(f) or ""
+        assert "Parameters\n----------" in doc and "Returns\n-------" in doc, name
+        for p in inspect.signature(f).parameters:
+            assert re.search(rf"^\s*{p} :", doc, re.M), f"{name}: parameter {p} undocumented"
+        assert unit.search(doc), f"{name}: no unit"
