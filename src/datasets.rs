@@ -32,7 +32,8 @@ complete. Every Parquet file carries the same key-value metadata in its footer a
 schema (`pyarrow.parquet.read_table(f).schema.metadata`): `aerocap.version`,
 `aerocap.build_commit` (the commit the binary was built from, embedded at build time; `-dirty`
 when the tree had changes), `aerocap.scenario_toml` (the full effective scenario),
-`aerocap.command_line`. Campaign files add `aerocap.campaign` (the campaign id: the first 16
+`aerocap.entry_frame` (the scenario's `entry.frame`: how every `entry_speed_km_s` column
+reads its speed), `aerocap.command_line`. Campaign files add `aerocap.campaign` (the campaign id: the first 16
 hex digits of the SHA-256 of its identity), `aerocap.seed`, `aerocap.cases`, `aerocap.shard`.
 ";
 

@@ -100,7 +100,7 @@ fn simulate(
         serde_json::to_string(&out.summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     let traj = match (record, &out.trajectory) {
         (true, Some(tr)) => {
-            let md = standard_metadata(&s.to_toml(), command_line);
+            let md = standard_metadata(&s.to_toml(), s.entry.frame.name(), command_line);
             Some(PyArrowType(batch(trajectory_columns(tr), &md)?))
         }
         _ => None,
@@ -135,7 +135,7 @@ fn corridor(
             )
         })
         .map_err(|e| from_campaign(py, e))?;
-    let md = standard_metadata(&s.to_toml(), command_line);
+    let md = standard_metadata(&s.to_toml(), s.entry.frame.name(), command_line);
     Ok((
         PyArrowType(batch(cases_columns(&run), &md)?),
         PyArrowType(batch(corridor_columns(&run), &md)?),
@@ -270,7 +270,7 @@ fn feasibility(
     let pts = py
         .detach(|| f::feasibility(&s, &axes, fpa_bracket, theoretical_tol_deg))
         .map_err(|e| from_scenario(py, &e))?;
-    let md = standard_metadata(&s.to_toml(), command_line);
+    let md = standard_metadata(&s.to_toml(), s.entry.frame.name(), command_line);
     Ok(PyArrowType(batch(
         f::feasibility_columns(&axes, &pts),
         &md,

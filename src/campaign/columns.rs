@@ -25,7 +25,7 @@ pub const DRAWS: &[Field<CaseRef>] = &[
     drawn!(
         entry_speed_km_s,
         "km/s",
-        "dispersed entry speed (of the scenario's `entry.frame`)"
+        "dispersed entry speed, as the scenario's `entry.frame` reads it (metadata `aerocap.entry_frame`)"
     ),
     drawn!(
         flight_path_angle_deg,

@@ -6,7 +6,9 @@ use crate::rng::{
     CaseRng, STREAM_DENSITY_PROFILE, STREAM_NAV_BIAS, STREAM_NAV_POSITION, STREAM_NAV_SCALE,
     STREAM_NAV_VELOCITY, STREAM_PARAMETER_BASE, STREAM_WIND_SCALE,
 };
-use crate::scenario::{DispersionsCfg, Dist, DistributionKind, PhysicalRange, Scenario};
+use crate::scenario::{
+    arrival, DispersionsCfg, Dist, DistributionKind, PhysicalRange, Scenario, SpeedDispersedAt,
+};
 use crate::setup::case_from_entry;
 
 /// The drawn inputs of a case (what the dataset records).
@@ -188,14 +190,21 @@ pub fn draw_case_flying(
     // The drawn entry and nose radius only: no copy of the scenario (its bank schedule may
     // hold 10^6 points).
     let mut entry = s.entry.clone();
-    let v0 = s.entry.speed_km_s();
-    entry.set_speed_km_s(v0 + x[0]);
     entry.flight_path_angle_deg += x[1];
     entry.heading_deg += x[2];
     entry.latitude_deg += x[3];
+    let speed_km_s = match (d.entry_speed_at, s.entry.v_infinity_km_s) {
+        // The drawn arrival's interface speed (in the relative frame, of the drawn heading
+        // and latitude): the case's state has the drawn hyperbola's energy.
+        (SpeedDispersedAt::VInfinity, Some(v_inf)) => {
+            arrival::interface_speed_km_s(&entry, &s.planet, v_inf + x[0])
+        }
+        _ => s.entry.speed_km_s() + x[0],
+    };
+    entry.set_speed_km_s(speed_km_s);
     let nose_radius_m = s.vehicle.nose_radius_m + x[7];
     let drawn = Drawn {
-        entry_speed_km_s: v0 + x[0],
+        entry_speed_km_s: speed_km_s,
         flight_path_angle_deg: entry.flight_path_angle_deg,
         heading_deg: entry.heading_deg,
         latitude_deg: entry.latitude_deg,

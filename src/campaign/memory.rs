@@ -81,7 +81,7 @@ impl MemoryCampaign {
     ) -> Result<MemoryCampaign, CampaignError> {
         let table = CaseTable::from_record_batches(batches)?;
         check_counts(table.rows as u64, batch_cases)?;
-        let mut md = standard_metadata(&base.to_toml(), command_line);
+        let mut md = standard_metadata(&base.to_toml(), base.entry.frame.name(), command_line);
         md.push(("aerocap.cases".into(), table.rows.to_string()));
         md.push((
             "aerocap.shard".into(),

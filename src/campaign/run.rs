@@ -90,7 +90,7 @@ impl CaseSource for Draws {
 
 /// The metadata of every file of a Monte Carlo campaign.
 pub fn campaign_metadata(s: &Scenario, o: &McOptions) -> Vec<(String, String)> {
-    let mut md = standard_metadata(&s.to_toml(), &o.command_line);
+    let mut md = standard_metadata(&s.to_toml(), s.entry.frame.name(), &o.command_line);
     md.push(("aerocap.seed".into(), o.seed.to_string()));
     md.push(("aerocap.cases".into(), o.cases.to_string()));
     md.push((

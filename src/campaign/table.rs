@@ -563,7 +563,7 @@ pub fn run_table(base: &Scenario, o: &TableOptions) -> Result<CampaignReport, Ca
         build_commit: BUILD_COMMIT.into(),
         input_files: super::run::input_files(base)?,
     };
-    let mut md = standard_metadata(&base.to_toml(), &o.command_line);
+    let mut md = standard_metadata(&base.to_toml(), base.entry.frame.name(), &o.command_line);
     md.push(("aerocap.case_table".into(), o.file.display().to_string()));
     md.push((
         "aerocap.case_table_sha256".into(),

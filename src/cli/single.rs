@@ -26,7 +26,7 @@ pub fn simulate(sc: &ScenarioArgs, out: Option<&Path>, plots: bool, json: bool) 
         return Err("--plots draws from DIR/trajectory.parquet: it needs --out DIR".into());
     }
     let s = load(sc)?;
-    let mut md = standard_metadata(&s.to_toml(), &command_line());
+    let mut md = standard_metadata(&s.to_toml(), s.entry.frame.name(), &command_line());
     md.extend(aerocap::setup::derived_metadata(&s)?);
     let path = out.map(|d| d.join("trajectory.parquet"));
     let (o, st, rows) = aerocap::simulate::simulate_to(&s, path.as_deref(), &md)?;

@@ -30,7 +30,8 @@ pub fn tune(
             );
         }
     })?;
-    let mut md = aerocap::output::standard_metadata(&s.to_toml(), &command_line());
+    let mut md =
+        aerocap::output::standard_metadata(&s.to_toml(), s.entry.frame.name(), &command_line());
     md.extend(aerocap::setup::derived_metadata(&s)?);
     aerocap::tune::output::write(out, &r, &md)?;
     if report.json {

@@ -18,11 +18,7 @@ pub fn write_feasibility(
 ) -> Result<Vec<String>, crate::campaign::CampaignError> {
     std::fs::create_dir_all(dir).map_err(|e| crate::campaign::CampaignError::io(dir, e))?;
     let cols = feasibility_columns(axes, pts);
-    let mut md = crate::output::standard_metadata(&s.to_toml(), command_line);
-    md.push((
-        crate::scenario::ENTRY_FRAME_METADATA_KEY.into(),
-        s.entry.frame.name().into(),
-    ));
+    let md = crate::output::standard_metadata(&s.to_toml(), s.entry.frame.name(), command_line);
     crate::output::write_parquet_atomic(&dir.join("feasibility.parquet"), cols, &md)?;
     let stems = charts(dir, s, axes, pts)?;
     let text = super::feasibility_report::report(s, axes, pts, &stems, command_line);

@@ -111,11 +111,7 @@ pub fn write_corridor(
     title: &str,
     map_stem: &str,
 ) -> Result<(), CampaignError> {
-    let mut md = standard_metadata(&s.to_toml(), command_line);
-    md.push((
-        crate::scenario::ENTRY_FRAME_METADATA_KEY.into(),
-        s.entry.frame.name().into(),
-    ));
+    let md = standard_metadata(&s.to_toml(), s.entry.frame.name(), command_line);
     write_parquet_atomic(&dir.join("cases.parquet"), cases_columns(run), &md)?;
     write_parquet_atomic(&dir.join("corridor.parquet"), corridor_columns(run), &md)?;
     let refs: Vec<&Summary> = run.summaries.iter().collect();

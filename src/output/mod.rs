@@ -19,11 +19,20 @@ pub use trajectory::{rows_columns, trajectory_columns, write_trajectory, Traject
 /// checkout, "-dirty" with uncommitted changes), whatever directory it runs in.
 pub const BUILD_COMMIT: &str = env!("AEROCAP_BUILD_COMMIT");
 
+/// The metadata key of the scenario's `entry.frame`: how every entry-speed column
+/// (`entry_speed_km_s`) reads its speed.
+pub const ENTRY_FRAME_METADATA_KEY: &str = "aerocap.entry_frame";
+
 /// Key-value metadata every aerocap Parquet file carries.
-pub fn standard_metadata(scenario_toml: &str, command_line: &str) -> Vec<(String, String)> {
+pub fn standard_metadata(
+    scenario_toml: &str,
+    entry_frame: &str,
+    command_line: &str,
+) -> Vec<(String, String)> {
     let mut md = vec![
         ("aerocap.version".into(), env!("CARGO_PKG_VERSION").into()),
         ("aerocap.scenario_toml".into(), scenario_toml.into()),
+        (ENTRY_FRAME_METADATA_KEY.into(), entry_frame.into()),
         ("aerocap.command_line".into(), command_line.into()),
     ];
     md.push(("aerocap.build_commit".into(), BUILD_COMMIT.into()));

@@ -4,7 +4,7 @@
 //! truncation would remove more than `MAX_TRUNCATED_FRACTION` of the draws, naming the key,
 //! so that what is flown is still the distribution the user wrote.
 
-use super::{DistributionKind, Scenario, ScenarioError};
+use super::{DistributionKind, Scenario, ScenarioError, SpeedDispersedAt};
 
 /// At most this fraction of a normal distribution may lie outside the physical range (a
 /// sigma at most 1 / 2.326 of the distance from the nominal value to the nearest bound).
@@ -44,7 +44,12 @@ pub fn physical_ranges(s: &Scenario) -> [PhysicalRange; 8] {
         what,
     };
     [
-        r(speed, 0.0, 100.0, "the entry speed in (0, 100) km/s"),
+        match (s.dispersions.entry_speed_at, e.v_infinity_km_s) {
+            (SpeedDispersedAt::VInfinity, Some(v_inf)) => {
+                r(v_inf, 0.0, 100.0, "v-infinity in (0, 100) km/s")
+            }
+            _ => r(speed, 0.0, 100.0, "the entry speed in (0, 100) km/s"),
+        },
         // An entry descends: a climbing state at the interface is no aerocapture.
         r(
             e.flight_path_angle_deg,
@@ -81,6 +86,13 @@ pub fn physical_ranges(s: &Scenario) -> [PhysicalRange; 8] {
 /// the physical range.
 pub fn check_physical(s: &Scenario) -> Result<(), ScenarioError> {
     let d = &s.dispersions;
+    if d.entry_speed_at == SpeedDispersedAt::VInfinity && s.entry.v_infinity_km_s.is_none() {
+        return Err(ScenarioError::range(
+            "dispersions.entry_speed_at",
+            "\"v-infinity\"",
+            "\"interface\" unless entry.v_infinity_km_s gives the arrival (the widths are of it)",
+        ));
+    }
     for ((name, unit, dist), range) in d.parameters().into_iter().zip(physical_ranges(s)) {
         let room = (range.nominal - range.lo).min(range.hi - range.nominal);
         let field = |k: &str| format!("dispersions.{name}_{k}{unit}");

@@ -50,6 +50,17 @@ pub enum DistributionKind {
     TruncatedNormal,
 }
 
+/// Where the entry-speed dispersion applies (`dispersions.entry_speed_at`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpeedDispersedAt {
+    /// The interface speed of the entry frame (km/s).
+    Interface,
+    /// The arrival's hyperbolic excess speed `entry.v_infinity_km_s`: each case's interface
+    /// speed is vis-viva's for its drawn v-infinity (docs/physics.md).
+    VInfinity,
+}
+
 /// How a Monte Carlo spreads its cases over the scalar inputs (`dispersions.sampling`,
 /// `crate::campaign::sampling`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -71,6 +82,7 @@ pub struct DispersionsCfg {
     pub entry_speed_distribution: DistributionKind,
     pub entry_speed_sigma_km_s: f64,
     pub entry_speed_half_width_km_s: f64,
+    pub entry_speed_at: SpeedDispersedAt,
     pub flight_path_angle_distribution: DistributionKind,
     pub flight_path_angle_sigma_deg: f64,
     pub flight_path_angle_half_width_deg: f64,
@@ -233,9 +245,6 @@ impl EntryFrame {
         format!("entry speed ({} frame) [km/s]", self.name())
     }
 }
-
-/// The metadata key of the entry frame in the datasets with an entry-speed column.
-pub const ENTRY_FRAME_METADATA_KEY: &str = "aerocap.entry_frame";
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -29,7 +29,7 @@ use crate::engine::{
 };
 use crate::guidance::derived::Derived;
 use crate::guidance::registry::{LawEntry, ReserveSide, ReserveSpec};
-use crate::scenario::{DistributionKind, Scenario};
+use crate::scenario::{arrival, DistributionKind, Scenario, SpeedDispersedAt};
 use aerocap_kernels::DensityModel;
 use std::sync::{Arc, Mutex};
 
@@ -226,7 +226,17 @@ fn entry_stresses(s: &Scenario, cfg: &RunConfig, out: &mut Vec<(String, CaseSpec
         d.entry_speed_sigma_km_s,
         d.entry_speed_half_width_km_s,
     );
-    if speed > 0.0 {
+    let v_infinity = match d.entry_speed_at {
+        SpeedDispersedAt::VInfinity => s.entry.v_infinity_km_s,
+        SpeedDispersedAt::Interface => None,
+    };
+    if let (true, Some(v_inf)) = (speed > 0.0, v_infinity) {
+        // The widths are of the arrival: the interface speed of v_inf +- the level.
+        entry("v-infinity (km/s)", speed, &|t, x| {
+            let v = arrival::interface_speed_km_s(&t.entry, &t.planet, v_inf + x);
+            t.entry.set_speed_km_s(v);
+        });
+    } else if speed > 0.0 {
         entry("entry speed (km/s)", speed, &|t, x| {
             for v in [
                 &mut t.entry.inertial_speed_km_s,

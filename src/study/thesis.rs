@@ -135,7 +135,7 @@ fn model_assessment(base: &Scenario, rep: &mut Report) -> Result<Summary, StudyE
     write_trajectory(
         &rep.dir.join("model_assessment_trajectory.parquet"),
         &tr,
-        &standard_metadata(&base.to_toml(), &rep.command_line),
+        &standard_metadata(&base.to_toml(), base.entry.frame.name(), &rep.command_line),
     )?;
     let s = &ma.summary;
     let _ = writeln!(

@@ -369,5 +369,30 @@ fn cli_corridor_speed_columns_name_their_frame() {
     assert!(ticks.len() >= 4, "{ticks:?}");
     assert!(ticks.iter().all(|t| !t.ends_with(".0")), "{ticks:?}");
     assert!(ticks.contains(&"-13") && ticks.contains(&"6"), "{ticks:?}");
+    // The Monte Carlo's entry_speed_km_s says its frame the same way.
+    let mc = d.join("mc");
+    let o = aerocap(&[
+        "montecarlo",
+        "--quiet",
+        "--cases",
+        "4",
+        "--set",
+        "entry.frame=relative",
+        "--set",
+        "entry.relative_speed_km_s=5.8",
+        "--out",
+        mc.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r =
+        SerializedFileReader::new(std::fs::File::open(mc.join("cases.parquet")).unwrap()).unwrap();
+    let kv = r
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .unwrap()
+        .clone();
+    let frame = kv.iter().find(|k| k.key == "aerocap.entry_frame");
+    assert_eq!(frame.and_then(|k| k.value.as_deref()), Some("relative"));
     let _ = std::fs::remove_dir_all(&d);
 }

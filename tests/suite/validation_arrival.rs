@@ -93,3 +93,50 @@ fn validation_v_infinity_and_interface_speed_the_later_layer_decides() {
     // A negative excess speed is refused.
     assert!(parse_with_overrides(None, &sets(&["entry.v_infinity_km_s=-1"])).is_err());
 }
+
+/// Issue 25 (v-infinity "in `[dispersions]`"): with `dispersions.entry_speed_at =
+/// "v-infinity"` the entry-speed widths are of the arrival. Each case's initial state (the
+/// engine's vectors, in the inertial and the relative frame, off the equator) has a
+/// hyperbolic energy whose v-infinity, sqrt(2 (v^2 / 2 - mu / r)), is the normal draw:
+/// mean 2.65 km/s and sigma 0.1 km/s within 4 standard errors over 20,000 cases. Drawn at
+/// the interface instead, the same sigma would spread v-infinity about V / v_inf = 2.4 times
+/// wider at Mars, so the sigma check tells the two apart.
+#[test]
+fn validation_v_infinity_dispersion_draws_the_arrival() {
+    use aerocap::campaign::draw_case;
+    for frame in ["inertial", "relative"] {
+        let s = scenario(&[
+            &format!("entry.frame={frame}"),
+            "entry.latitude_deg=25",
+            "entry.heading_deg=30",
+            "entry.v_infinity_km_s=2.65",
+            "dispersions.entry_speed_at=v-infinity",
+            "dispersions.entry_speed_distribution=normal",
+            "dispersions.entry_speed_sigma_km_s=0.1",
+        ]);
+        let cfg = config(&s);
+        let n = 20_000u64;
+        let mu = cfg.planet.mu_km3_s2;
+        let v_inf: Vec<f64> = (0..n)
+            .map(|id| {
+                let c = draw_case(&s, &cfg, 7, n, id, false).0;
+                let r = glam::DVec3::from_array(c.r0_km).length();
+                let v = glam::DVec3::from_array(c.v0_km_s).length();
+                (2.0 * (0.5 * v * v - mu / r)).sqrt()
+            })
+            .collect();
+        let m = v_inf.iter().sum::<f64>() / n as f64;
+        let sd = (v_inf.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n as f64 - 1.0)).sqrt();
+        let (se_mean, se_sd) = (
+            0.1 / (n as f64).sqrt(),
+            0.1 / (2.0 * (n as f64 - 1.0)).sqrt(),
+        );
+        println!("{frame}: v_inf mean {m:.5} km/s, sd {sd:.5} km/s");
+        assert!((m - 2.65).abs() < 4.0 * se_mean, "{frame}: mean {m}");
+        assert!((sd - 0.1).abs() < 4.0 * se_sd, "{frame}: sd {sd}");
+    }
+    // Without entry.v_infinity_km_s there is no arrival to disperse: an error naming the key.
+    let e = parse_with_overrides(None, &["dispersions.entry_speed_at=v-infinity".to_string()])
+        .unwrap_err();
+    assert_eq!(e.field(), "dispersions.entry_speed_at", "{e}");
+}
