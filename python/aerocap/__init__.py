@@ -250,7 +250,8 @@ def categorical(table: pa.Table) -> pa.Table:
 
     Returns
     -------
-    pyarrow.Table, the same columns (units unchanged) with ``outcome`` a dictionary column.
+    pyarrow.Table, the same columns (units in the names, unchanged) with ``outcome`` a
+    dictionary column.
     """
     i = table.schema.get_field_index("outcome")
     if i < 0 or not pa.types.is_string(table.schema.field(i).type):
