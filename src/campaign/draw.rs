@@ -161,6 +161,43 @@ fn normal_input(
     sampled(sampler, case_id, dim, &mut rng, (dist, 0.0), range)
 }
 
+/// The scenario's scalar inputs drawn for `case_id`, in `DispersionsCfg::parameters` order.
+fn scalar_draws(s: &Scenario, sampler: &Sampler, case_id: u64) -> [f64; 8] {
+    let d = &s.dispersions;
+    let ranges = crate::scenario::physical_ranges(s);
+    let mut x = [0.0; 8];
+    for (i, (_, _, dist)) in d.parameters().iter().enumerate() {
+        let mut rng = CaseRng::new(sampler.seed(), case_id, STREAM_PARAMETER_BASE + i as u64);
+        x[i] = sampled(
+            sampler,
+            case_id,
+            i,
+            &mut rng,
+            (*dist, d.truncation_sigmas),
+            &ranges[i],
+        );
+    }
+    x
+}
+
+/// The entry of the draws `x`: angles, then the speed (at the interface, or of the drawn
+/// arrival: in the relative frame at the drawn heading and latitude, so the case's state has
+/// the drawn hyperbola's energy).
+fn drawn_entry(s: &Scenario, x: &[f64; 8]) -> crate::scenario::Entry {
+    let mut entry = s.entry.clone();
+    entry.flight_path_angle_deg += x[1];
+    entry.heading_deg += x[2];
+    entry.latitude_deg += x[3];
+    let speed_km_s = match (s.dispersions.entry_speed_at, s.entry.v_infinity_km_s) {
+        (SpeedDispersedAt::VInfinity, Some(v_inf)) => {
+            arrival::interface_speed_km_s(&entry, &s.planet, v_inf + x[0])
+        }
+        _ => s.entry.speed_km_s() + x[0],
+    };
+    entry.set_speed_km_s(speed_km_s);
+    entry
+}
+
 /// [`draw_case`] with the campaign's sampler and the scenario's bank program given (shared
 /// by a part's cases).
 pub fn draw_case_flying(
@@ -173,38 +210,13 @@ pub fn draw_case_flying(
 ) -> (CaseSpec, Drawn) {
     let seed = sampler.seed();
     let d = &s.dispersions;
-    let p = d.parameters();
-    let ranges = crate::scenario::physical_ranges(s);
-    let mut x = [0.0; 8];
-    for (i, (_, _, dist)) in p.iter().enumerate() {
-        let mut rng = CaseRng::new(seed, case_id, STREAM_PARAMETER_BASE + i as u64);
-        x[i] = sampled(
-            sampler,
-            case_id,
-            i,
-            &mut rng,
-            (*dist, d.truncation_sigmas),
-            &ranges[i],
-        );
-    }
+    let x = scalar_draws(s, sampler, case_id);
     // The drawn entry and nose radius only: no copy of the scenario (its bank schedule may
     // hold 10^6 points).
-    let mut entry = s.entry.clone();
-    entry.flight_path_angle_deg += x[1];
-    entry.heading_deg += x[2];
-    entry.latitude_deg += x[3];
-    let speed_km_s = match (d.entry_speed_at, s.entry.v_infinity_km_s) {
-        // The drawn arrival's interface speed (in the relative frame, of the drawn heading
-        // and latitude): the case's state has the drawn hyperbola's energy.
-        (SpeedDispersedAt::VInfinity, Some(v_inf)) => {
-            arrival::interface_speed_km_s(&entry, &s.planet, v_inf + x[0])
-        }
-        _ => s.entry.speed_km_s() + x[0],
-    };
-    entry.set_speed_km_s(speed_km_s);
+    let entry = drawn_entry(s, &x);
     let nose_radius_m = s.vehicle.nose_radius_m + x[7];
-    let drawn = Drawn {
-        entry_speed_km_s: speed_km_s,
+    let mut drawn = Drawn {
+        entry_speed_km_s: entry.speed_km_s(),
         flight_path_angle_deg: entry.flight_path_angle_deg,
         heading_deg: entry.heading_deg,
         latitude_deg: entry.latitude_deg,
@@ -215,7 +227,6 @@ pub fn draw_case_flying(
         wind_scale_factor: 1.0,
         ..Drawn::default()
     };
-    let mut drawn = drawn;
     let mut spec = case_from_entry(s, &entry, nose_radius_m, bank, cfg, record);
     spec.density_scale = s.atmosphere.density_scale * drawn.density_bias;
     spec.lift_to_drag = s.vehicle.lift_to_drag * drawn.lift_to_drag_scale;
