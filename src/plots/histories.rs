@@ -64,15 +64,22 @@ pub fn history_plots(
     trajectory: &Path,
     caption: &str,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    let time = read_f64(trajectory, &["time_s"])?.remove(0);
+    // Every column the plots draw, read in one pass over the file (time first).
+    let names: Vec<&str> = std::iter::once("time_s")
+        .chain(
+            HISTORIES
+                .iter()
+                .flat_map(|h| h.columns.iter().map(|(c, _)| *c)),
+        )
+        .collect();
+    let mut values = read_f64(trajectory, &names)?.into_iter();
+    let time = values.next().unwrap_or_default();
     let mut written = vec![];
     for h in &HISTORIES {
-        let names: Vec<&str> = h.columns.iter().map(|(c, _)| *c).collect();
-        let values = read_f64(trajectory, &names)?;
         let series: Vec<Series> = h
             .columns
             .iter()
-            .zip(values)
+            .zip(values.by_ref())
             .map(|((_, label), v)| Series {
                 label: label.to_string(),
                 points: time
