@@ -17,7 +17,7 @@ use super::runner::{
 };
 use crate::engine::RunConfig;
 use crate::output::{standard_metadata, Column, ProgressMode, BUILD_COMMIT};
-use crate::scenario::{apply_override, Scenario};
+use crate::scenario::{apply_override, law_table_of, Scenario, ScenarioError};
 use crate::setup::{scenario_from_table, validate};
 use crate::simulate::case_from_scenario;
 use crate::store::{scenario_sha256, sha256_file, Identity};
@@ -262,6 +262,7 @@ impl CaseTable {
     /// The scenario of row `r`: `base` with the row's values set, checked.
     pub fn scenario(&self, base: &toml::Table, r: usize) -> Result<Scenario, CampaignError> {
         let mut t = base.clone();
+        let mut set = vec![];
         for (name, col) in self.names.iter().zip(&self.columns) {
             let value = match col {
                 TableValues::Number(v) => v[r].map(toml_number),
@@ -273,10 +274,25 @@ impl CaseTable {
                 let v = if v == "NaN" { "nan".to_string() } else { v };
                 apply_override(&mut t, &format!("{name}={v}"))
                     .map_err(|e| CampaignError::row(r, e))?;
+                set.push(*name);
             }
         }
         let s = scenario_from_table(t).map_err(|e| CampaignError::row(r, e))?;
         validate(&s).map_err(|e| CampaignError::row(r, e))?;
+        // A cell of a law's table in a row another law flies could not take effect.
+        let flown = s.guidance.mode.law();
+        for name in set {
+            if let Some(law) = law_table_of(&s, name).filter(|l| Some(*l) != flown) {
+                let e = ScenarioError::Type {
+                    field: name.to_string(),
+                    message: format!(
+                        "has no effect in a row that flies guidance.mode = \"{}\": [guidance.{law}] is read only when {law} flies; leave the cell empty or fly {law} in this row",
+                        s.guidance.mode.as_str()
+                    ),
+                };
+                return Err(CampaignError::row(r, e));
+            }
+        }
         Ok(s)
     }
 

@@ -19,7 +19,7 @@ pub use load::{
     scenario_from_table, DEFAULT_SCENARIO_TOML,
 };
 pub use mode::{GuidanceMode, MODE_BANK_SCHEDULE, MODE_CONSTANT_BANK};
-pub use user_keys::{LawsFlown, SHALLOWEST_ENTRY_FPA_DEG};
+pub use user_keys::{law_table_of, LawsFlown, SHALLOWEST_ENTRY_FPA_DEG};
 pub use validate::validate;
 
 use serde::{Deserialize, Serialize};

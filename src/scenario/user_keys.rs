@@ -189,6 +189,15 @@ impl UserKeys {
     }
 }
 
+/// The law whose table `[guidance.<law>]` the dotted `key` is in (a key below it).
+pub fn law_table_of<'a>(s: &Scenario, key: &'a str) -> Option<&'a str> {
+    let mut parts = key.splitn(3, '.');
+    match (parts.next(), parts.next(), parts.next()) {
+        (Some("guidance"), Some(law), Some(_)) if s.guidance.laws.contains_key(law) => Some(law),
+        _ => None,
+    }
+}
+
 /// The value at the dotted path `rest` below `t`.
 fn lookup<'a>(t: &'a toml::Value, rest: &[&str]) -> Option<&'a toml::Value> {
     rest.iter().try_fold(t, |v, k| v.get(*k))

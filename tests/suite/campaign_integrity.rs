@@ -886,10 +886,15 @@ fn cli_run_case_table_matches_simulate() {
         assert_eq!(c.values[1][i], s["heat_load_kj_cm2"].as_f64(), "row {i}");
     }
     // A bad cell names its row and key.
-    let bad: [(&str, &str); 3] = [
+    let bad: [(&str, &str); 4] = [
         (
             "vehicle.mass_kg\n3000\n-5\n",
             "case table row 1: vehicle.mass_kg",
+        ),
+        // A cell of a law's table in a row another law flies (issue 24, no silent keys).
+        (
+            "guidance.mode,guidance.predguid.lateral_margin\npredguid,0.1\nfnpag,0.2\n",
+            "case table row 1: guidance.predguid.lateral_margin: has no effect in a row that flies guidance.mode = \"fnpag\"",
         ),
         (
             "target.apoapsis_altitude_km\n500\n600\n",
