@@ -232,7 +232,12 @@ fn validation_profile_weights_are_normal_within_the_envelope() {
     // mass and 1.4 % of the variance), mean within 4 standard errors of 0.
     let s = parse_with_overrides(
         Some(TITAN),
-        &["dispersions.density_profile_sigma=0.3333333333".into()],
+        &[
+            "dispersions.density_profile_sigma=0.3333333333".into(),
+            // The draws only: no closed-loop law to set up (FNPAG's derivation at Titan
+            // took a minute of CI).
+            "guidance.mode=constant-bank".into(),
+        ],
     )
     .unwrap();
     let cfg = config(&s);
