@@ -143,17 +143,12 @@ impl UserKeys {
             LawsFlown::Modes(m) => (m, true),
         };
         for key in &self.0 {
-            let mut parts = key.split('.');
-            let (Some("guidance"), Some(law)) = (parts.next(), parts.next()) else {
+            let Some(law) = law_table_of(s, key).filter(|l| !flown.iter().any(|m| m == l)) else {
                 continue;
             };
-            let rest: Vec<&str> = parts.collect();
-            let Some(table) = s.guidance.laws.get(law) else {
-                continue;
-            };
-            if rest.is_empty() || flown.iter().any(|m| m == law) {
-                continue;
-            }
+            let table = &s.guidance.laws[law];
+            // Below "guidance.<law>.": law_table_of found a third part.
+            let rest: Vec<&str> = key.splitn(3, '.').nth(2).unwrap_or("").split('.').collect();
             let default = layered
                 .get("guidance")
                 .and_then(|g| g.get(law))
