@@ -65,11 +65,15 @@ pub struct BankState {
     pub rate_rad_s: F64v,
 }
 
-/// `x` wrapped to [-pi, pi) (`round` takes ties away from zero, so +pi becomes -pi).
+/// `x` wrapped to [-pi, pi). `round` takes ties away from zero: +pi becomes -pi, and -pi
+/// would become +pi, which is moved back (a bank arriving at -pi through lift up read as +pi
+/// is 2 pi short of its command again, and circled for ever).
 #[inline(always)]
 pub fn wrap_pi(x: F64v) -> F64v {
     let tau = F64v::splat(std::f64::consts::TAU);
-    x - tau * (x / tau).round()
+    let w = x - tau * (x / tau).round();
+    w.simd_ge(F64v::splat(std::f64::consts::PI))
+        .select(w - tau, w)
 }
 
 /// Advance every lane by `dt` towards `target`; returns the new state and the bank at

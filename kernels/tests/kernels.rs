@@ -434,6 +434,43 @@ fn validation_actuator_acceleration_limit_matches_bang_coast_bang() {
 }
 
 #[test]
+fn regression_actuator_rests_at_full_lift_down_reached_through_lift_up() {
+    // A reversal through lift up to +180 deg (FNPAG's phase 2 at full lift down) arrives at
+    // -180 deg, the same bank. Before the fix wrap_pi(-pi) gave +pi, 2 pi short of the
+    // command through lift up again: the bank circled at the full rate for ever (every FNPAG
+    // prediction of such a profile flew a spinning bank at 0.5 s steps).
+    use aerocap_kernels::actuator::{slew, wrap_pi};
+    let pi = std::f64::consts::PI;
+    for x in [-pi, pi, 3.0 * pi, -3.0 * pi] {
+        assert_eq!(wrap_pi(F64v::splat(x)).to_array()[0], -pi, "wrap_pi({x})");
+    }
+    let lim = BankLimits {
+        max_rate_rad_s: 15f64.to_radians(),
+        max_accel_rad_s2: 0.0,
+    };
+    let (t, _, _) = fly_actuator(150.0, 180.0, Via::LiftUp, lim, 0.5);
+    // Through lift up: 150 deg down to 0, then on to -180 deg: 330 deg at 15 deg/s, 22 s, to
+    // within the one step the rounding of 44 steps of 7.5 deg can add.
+    assert!((22.0..=22.5).contains(&t), "settled after {t} s");
+    let mut s = BankState {
+        bank_rad: F64v::splat(-pi),
+        rate_rad_s: F64v::ZERO,
+    };
+    for _ in 0..100 {
+        s = slew(
+            s,
+            F64v::splat(pi),
+            F64v::splat(Via::LiftUp.code()),
+            F64v::splat(0.5),
+            lim,
+        )
+        .0;
+        assert_eq!(s.bank_rad.to_array()[0], -pi);
+        assert_eq!(s.rate_rad_s.to_array()[0], 0.0);
+    }
+}
+
+#[test]
 fn validation_actuator_ideal_jumps() {
     let (t, _, _) = fly_actuator(90.0, -15.0, Via::Shorter, BankLimits::IDEAL, 0.5);
     assert_eq!(t, 0.5);

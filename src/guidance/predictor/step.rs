@@ -2,7 +2,7 @@
 
 use super::lanes::Lanes;
 use super::table::{Adaptive, PredictorSettings};
-use aerocap_kernels::actuator::{slew, BankLimits, BankState};
+use aerocap_kernels::actuator::{slew, wrap_pi, BankLimits, BankState};
 use aerocap_kernels::fastmath;
 use aerocap_kernels::{rk4, rk45, DensityModel, Dynamics, F64v, State, V3};
 
@@ -43,7 +43,10 @@ pub(super) fn advance<A: DensityModel>(
     let before = v.t.simd_lt(v.switch);
     let target = before.select(v.first, v.second);
     if !ideal {
-        let moving = (v.act.bank_rad - target).abs().simd_gt(F64v::splat(1e-9))
+        // On the circle: a bank at +-pi is at a target of -+pi (kept in [-pi, pi)).
+        let moving = wrap_pi(v.act.bank_rad - target)
+            .abs()
+            .simd_gt(F64v::splat(1e-9))
             | v.act.rate_rad_s.simd_ne(F64v::ZERO);
         h = moving.select(h.min(F64v::splat(settings.actuator_step_s)), h);
     }
