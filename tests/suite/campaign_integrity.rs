@@ -1241,7 +1241,7 @@ fn cli_histories_memory_is_bounded_by_the_window() {
     let mut child = bin()
         .args(mc(
             &every,
-            &["--cases", "1500", "--seed", "2", "--histories", "every:1"],
+            &["--cases", "1000", "--seed", "2", "--histories", "every:1"],
         ))
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -1256,12 +1256,14 @@ fn cli_histories_memory_is_bounded_by_the_window() {
     let _ = child.kill();
     let o = child.wait_with_output().unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
-    println!("--histories every:1, 1,500 cases: peak resident {peak} kB");
+    // Unbounded, 1,000 histories would hold about 1 GB (issue 23: 1 MB a case).
+    println!("--histories every:1, 1,000 cases: peak resident {peak} kB");
     assert!(peak > 0 && peak < 400_000, "peak resident {peak} kB");
     let first = d.join("first");
+    // Case 0 is f(seed, 0) whatever the campaign's size: one case is enough.
     run_ok(&mc(
         &first,
-        &["--cases", "1500", "--seed", "2", "--histories", "first:1"],
+        &["--cases", "1", "--seed", "2", "--histories", "first:1"],
     ));
     let case0 = |dir: &Path| -> Vec<(u64, String)> {
         rows(&dir.join("histories.parquet"))
