@@ -303,6 +303,8 @@ pub struct Verdict {
     pub cases: usize,
     pub first_miss: Option<String>,
     pub switch_s: Option<f64>,
+    /// The stress cases flew (false: the nominal case failed first and was the only flight).
+    pub stresses_flown: bool,
 }
 
 impl Verdict {
@@ -311,11 +313,12 @@ impl Verdict {
     }
     /// "m of n stress cases match", or that the nominal case missed (its stresses unflown).
     pub fn tally(&self) -> String {
-        match self.first_miss.as_deref() {
-            Some(m) if self.cases == 1 && m.starts_with("nominal") => {
-                "none: the nominal case misses (its stress cases not flown)".to_string()
+        match (self.stresses_flown, self.switch_s) {
+            (true, _) => format!("{} of {} stress cases match", self.matched, self.cases),
+            (false, None) => {
+                "none: the nominal case never switches phase (its stress cases not flown)".into()
             }
-            _ => format!("{} of {} stress cases match", self.matched, self.cases),
+            (false, Some(_)) => "none: the nominal case misses (its stress cases not flown)".into(),
         }
     }
 }
@@ -343,6 +346,7 @@ pub(crate) fn check(
             cases: 1,
             first_miss: Some("the nominal case never switches phase".into()),
             switch_s: None,
+            stresses_flown: false,
         });
     };
     if out.summary.outcome != Outcome::TargetMatch {
@@ -353,6 +357,7 @@ pub(crate) fn check(
             cases: 1,
             first_miss: Some(miss_text("nominal", &out.summary)),
             switch_s: Some(t),
+            stresses_flown: false,
         });
     }
     let rows = leg_rows(s, &cfg, t);
@@ -369,6 +374,7 @@ pub(crate) fn check(
         cases: cases.len(),
         first_miss: None,
         switch_s: Some(t),
+        stresses_flown: true,
     };
     for ((label, _), o) in cases.iter().zip(&outs) {
         if o.summary.outcome == Outcome::TargetMatch {
