@@ -194,21 +194,51 @@ pub(crate) fn summarize(cfg: &RunConfig, end: LaneEnd) -> Summary {
 }
 
 fn classify(cfg: &RunConfig, end: LaneEnd) -> Summary {
-    let mu = cfg.planet.mu_km3_s2;
-    let radius = cfg.planet.radius_km;
-    let heat_load_kj_cm2 = end.heat_load_j_cm2 * 1e-3;
-    let mut s = Summary {
+    let target_normal = end.target_normal;
+    let (status, r, v, t_s, exit) = (end.status, end.r, end.v, end.t_s, end.exit);
+    let mut s = unclassified(end);
+    // The orbit is read from the first exit when the flight went on after it (stop_at_exit
+    // false), from the end state in vacuum runs.
+    let from = match status {
+        LaneStatus::Failed => return s,
+        LaneStatus::Crashed => {
+            s.outcome = Outcome::Crash;
+            return s;
+        }
+        LaneStatus::Exited | LaneStatus::TimeLimit => {
+            // Inside the atmosphere at the time limit: not the orbit the vehicle gets.
+            let altitude_km = DVec3::from(r).length() - cfg.planet.radius_km;
+            let inside = altitude_km < cfg.atmosphere.interface_altitude_km();
+            if status == LaneStatus::TimeLimit && cfg.atmosphere_enabled && inside {
+                s.outcome = Outcome::TimeLimit;
+                return s;
+            }
+            exit.unwrap_or(ExitState {
+                t_s,
+                r: DVec3::from(r),
+                v: DVec3::from(v),
+            })
+        }
+    };
+    add_orbit(cfg, &mut s, &from, target_normal);
+    s.outcome = outcome(cfg, &s);
+    s
+}
+
+/// The summary of a lane's end before its orbit and outcome (outcome Failed).
+fn unclassified(end: LaneEnd) -> Summary {
+    Summary {
         outcome: Outcome::Failed,
         captured: false,
         apoapsis_altitude_km: None,
         periapsis_altitude_km: None,
         inclination_deg: None,
-        exit_time_s: None,
+        exit_time_s: end.exit.map(|e| e.t_s),
         time_to_apoapsis_s: None,
         min_altitude_km: end.min_altitude_km,
         peak_g_load: end.peak_g_load,
         peak_heat_flux_w_cm2: end.peak_heat_flux_w_cm2,
-        heat_load_kj_cm2,
+        heat_load_kj_cm2: end.heat_load_j_cm2 * 1e-3,
         peak_dynamic_pressure_kpa: end.peak_dynamic_pressure_pa * 1e-3,
         dv_periapsis_raise_m_s: None,
         dv_apoapsis_correction_m_s: None,
@@ -226,58 +256,44 @@ fn classify(cfg: &RunConfig, end: LaneEnd) -> Summary {
         final_velocity_km_s: end.v,
         diagnostics: end.diagnostics,
         failure_signature: None,
-    };
-    s.exit_time_s = end.exit.map(|e| e.t_s);
-    // The orbit is read from the first exit when the flight went on after it (stop_at_exit
-    // false), from the end state in vacuum runs.
-    let from = match end.status {
-        LaneStatus::Failed => return s,
-        LaneStatus::Crashed => {
-            s.outcome = Outcome::Crash;
-            return s;
-        }
-        LaneStatus::Exited | LaneStatus::TimeLimit => {
-            // Inside the atmosphere at the time limit: not the orbit the vehicle gets.
-            let altitude_km = DVec3::from(end.r).length() - radius;
-            let inside = altitude_km < cfg.atmosphere.interface_altitude_km();
-            if end.status == LaneStatus::TimeLimit && cfg.atmosphere_enabled && inside {
-                s.outcome = Outcome::TimeLimit;
-                return s;
-            }
-            end.exit.unwrap_or(ExitState {
-                t_s: end.t_s,
-                r: DVec3::from(end.r),
-                v: DVec3::from(end.v),
-            })
-        }
-    };
+    }
+}
+
+/// The orbit after the pass from `from` and its post-capture delta-V to the target.
+fn add_orbit(cfg: &RunConfig, s: &mut Summary, from: &ExitState, target_normal: DVec3) {
+    let radius = cfg.planet.radius_km;
     let orbit = capture_orbit(cfg, from.r, from.v);
     s.inclination_deg = Some(orbit.inclination_deg);
     s.periapsis_altitude_km = Some(orbit.periapsis_radius_km - radius);
     s.captured = orbit.captured;
-    if let Some(ra) = orbit.apoapsis_radius_km {
-        s.apoapsis_altitude_km = Some(ra - radius);
-        s.time_to_apoapsis_s = orbit.coast_time_s.map(|dt| from.t_s + dt);
-        // Thesis eq. 4.7: the wedge between the final orbit normal and the target plane's.
-        let wedge = orbit.normal.dot(end.target_normal).clamp(-1.0, 1.0).acos();
-        let dv = post_capture_dv(
-            mu,
-            orbit.periapsis_radius_km,
-            ra,
-            radius + cfg.target_periapsis_altitude_km,
-            radius + cfg.target_apoapsis_altitude_km,
-            wedge,
-        );
-        s.dv_periapsis_raise_m_s = Some(dv.periapsis_raise_km_s * 1e3);
-        s.dv_apoapsis_correction_m_s = Some(dv.apoapsis_correction_km_s * 1e3);
-        s.dv_plane_change_m_s = Some(dv.plane_change_km_s * 1e3);
-        s.dv_total_m_s = Some(dv.total_km_s * 1e3);
-    }
-    s.outcome = if s.peak_g_load >= cfg.max_g_load {
+    let Some(ra) = orbit.apoapsis_radius_km else {
+        return;
+    };
+    s.apoapsis_altitude_km = Some(ra - radius);
+    s.time_to_apoapsis_s = orbit.coast_time_s.map(|dt| from.t_s + dt);
+    // Thesis eq. 4.7: the wedge between the final orbit normal and the target plane's.
+    let wedge = orbit.normal.dot(target_normal).clamp(-1.0, 1.0).acos();
+    let dv = post_capture_dv(
+        cfg.planet.mu_km3_s2,
+        orbit.periapsis_radius_km,
+        ra,
+        radius + cfg.target_periapsis_altitude_km,
+        radius + cfg.target_apoapsis_altitude_km,
+        wedge,
+    );
+    s.dv_periapsis_raise_m_s = Some(dv.periapsis_raise_km_s * 1e3);
+    s.dv_apoapsis_correction_m_s = Some(dv.apoapsis_correction_km_s * 1e3);
+    s.dv_plane_change_m_s = Some(dv.plane_change_km_s * 1e3);
+    s.dv_total_m_s = Some(dv.total_km_s * 1e3);
+}
+
+/// The outcome of a pass that left the atmosphere: the limits first, then the target band.
+fn outcome(cfg: &RunConfig, s: &Summary) -> Outcome {
+    if s.peak_g_load >= cfg.max_g_load {
         Outcome::StructureFailure
     } else if s.peak_heat_flux_w_cm2 >= cfg.max_heat_flux_w_cm2 {
         Outcome::MaxHeatFlux
-    } else if heat_load_kj_cm2 >= cfg.max_heat_load_kj_cm2 {
+    } else if s.heat_load_kj_cm2 >= cfg.max_heat_load_kj_cm2 {
         Outcome::Burnout
     } else if s
         .apoapsis_altitude_km
@@ -286,6 +302,5 @@ fn classify(cfg: &RunConfig, end: LaneEnd) -> Summary {
         Outcome::TargetMatch
     } else {
         Outcome::TargetMiss
-    };
-    s
+    }
 }
