@@ -194,35 +194,40 @@ pub(crate) fn summarize(cfg: &RunConfig, end: LaneEnd) -> Summary {
 }
 
 fn classify(cfg: &RunConfig, end: LaneEnd) -> Summary {
+    let source = orbit_source(cfg, &end);
     let target_normal = end.target_normal;
-    let (status, r, v, t_s, exit) = (end.status, end.r, end.v, end.t_s, end.exit);
     let mut s = unclassified(end);
-    // The orbit is read from the first exit when the flight went on after it (stop_at_exit
-    // false), from the end state in vacuum runs.
-    let from = match status {
-        LaneStatus::Failed => return s,
-        LaneStatus::Crashed => {
-            s.outcome = Outcome::Crash;
-            return s;
+    match source {
+        Err(outcome) => s.outcome = outcome,
+        Ok(from) => {
+            add_orbit(cfg, &mut s, &from, target_normal);
+            s.outcome = outcome(cfg, &s);
         }
+    }
+    s
+}
+
+/// The state the orbit is read from: the first exit when the flight went on after it
+/// (stop_at_exit false), the end state in vacuum runs; or the outcome of a lane that has no
+/// orbit (failed, crashed, inside the atmosphere at the time limit).
+fn orbit_source(cfg: &RunConfig, end: &LaneEnd) -> Result<ExitState, Outcome> {
+    match end.status {
+        LaneStatus::Failed => Err(Outcome::Failed),
+        LaneStatus::Crashed => Err(Outcome::Crash),
         LaneStatus::Exited | LaneStatus::TimeLimit => {
             // Inside the atmosphere at the time limit: not the orbit the vehicle gets.
-            let altitude_km = DVec3::from(r).length() - cfg.planet.radius_km;
+            let altitude_km = DVec3::from(end.r).length() - cfg.planet.radius_km;
             let inside = altitude_km < cfg.atmosphere.interface_altitude_km();
-            if status == LaneStatus::TimeLimit && cfg.atmosphere_enabled && inside {
-                s.outcome = Outcome::TimeLimit;
-                return s;
+            if end.status == LaneStatus::TimeLimit && cfg.atmosphere_enabled && inside {
+                return Err(Outcome::TimeLimit);
             }
-            exit.unwrap_or(ExitState {
-                t_s,
-                r: DVec3::from(r),
-                v: DVec3::from(v),
-            })
+            Ok(end.exit.unwrap_or(ExitState {
+                t_s: end.t_s,
+                r: DVec3::from(end.r),
+                v: DVec3::from(end.v),
+            }))
         }
-    };
-    add_orbit(cfg, &mut s, &from, target_normal);
-    s.outcome = outcome(cfg, &s);
-    s
+    }
 }
 
 /// The summary of a lane's end before its orbit and outcome (outcome Failed).
