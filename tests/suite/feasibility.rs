@@ -167,7 +167,7 @@ fn validation_feasibility_reproduces_amat_titan_chart() {
     // sqrt(v_inf^2 + 2 mu / r) and heading due east, flown in AMAT's Titan-GRAM average
     // profile (builtin:titan_gram_avg_amat). Rows v_inf = 4, 6, 12, 16 km/s; L/D 0.1, 0.3, 1.0
     // (v_inf 6, L/D 0.3: next to the Titan reference vehicle, 6.5 km/s and L/D 0.25).
-    // Tolerances: overshoot 0.005 deg (observed: 0.0025 at most), undershoot 0.06 deg
+    // Tolerances: overshoot 0.005 deg (observed: 0.0026 at most), undershoot 0.06 deg
     // (observed: 0.004 at L/D 0.1, 0.010 at 0.3, 0.024-0.053 at 1.0, aerocap steeper). The
     // undershoot residual does not move with aerocap's step (0.5 s and 0.1 s agree to 1e-6
     // deg) nor with the table's sampling (10 or 20 km): it is AMAT's (adaptive, 1e-5) side
