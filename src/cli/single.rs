@@ -91,6 +91,8 @@ pub fn throughput(
         *counts.entry(o.summary.outcome.as_str()).or_insert(0usize) += 1;
     }
     let occupancy = st.predictor_utilization();
+    let cost = aerocap::engine::measure_step_cost(&cfg);
+    let limit = aerocap::engine::stepping_alone_cases_per_s(&st, &cost);
     if json {
         let v = serde_json::json!({
             "cases": st.cases, "threads": st.threads, "wall_s": st.wall_s,
@@ -103,6 +105,12 @@ pub fn throughput(
             "predictor_utilization": occupancy,
             "predictor_lane_steps_per_case": st.predictor_lane_steps as f64 / st.cases as f64,
             "lanes": aerocap::kernels::LANES,
+            "truth_lane_steps_per_case": st.lane_steps as f64 / st.cases as f64,
+            "truth_ns_per_lane_step": cost.truth_ns_per_lane_step,
+            "predictor_kernel": cost.predictor_kernel,
+            "predictor_ns_per_lane_step": cost.predictor_ns_per_lane_step,
+            "stepping_alone_cases_per_s": limit,
+            "fraction_of_stepping_alone": st.cases_per_s() / limit,
             "outcomes": counts,
         });
         println!("{v}");
@@ -126,7 +134,34 @@ pub fn throughput(
                     / (st.predictor_group_steps + st.group_steps) as f64
             );
         }
+        println!("{}", limit_line(&st, &cost, limit));
     }
     print_stats("throughput", &st);
     Ok(())
+}
+
+/// The stepping-alone line of `throughput`: what the kernels cost, what rate they alone
+/// allow, and the measured rate's share of it.
+fn limit_line(
+    st: &aerocap::engine::BatchStats,
+    cost: &aerocap::engine::StepCost,
+    limit: f64,
+) -> String {
+    let predictor = if cost.predictor_kernel == "none" {
+        String::new()
+    } else {
+        format!(
+            ", predictor {} {:.1} ns",
+            cost.predictor_kernel, cost.predictor_ns_per_lane_step
+        )
+    };
+    format!(
+        "limit: stepping alone (truth rk4 {:.1} ns{predictor} per lane-step, timed here on one thread) \
+         would fly {:.1} cases/s on {} threads; measured {:.1} = {:.1} % of it",
+        cost.truth_ns_per_lane_step,
+        limit,
+        st.threads,
+        st.cases_per_s(),
+        100.0 * st.cases_per_s() / limit
+    )
 }

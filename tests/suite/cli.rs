@@ -396,3 +396,45 @@ fn cli_corridor_speed_columns_name_their_frame() {
     assert_eq!(frame.and_then(|k| k.value.as_deref()), Some("relative"));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn cli_throughput_reports_the_stepping_alone_limit() {
+    // The limit is the batch's own lane-steps at the kernels' measured cost (issue 26): its
+    // rate recomputed from the reported counts and costs, the share of it, and the kernel
+    // each law's predictor steps with (PredGuid fixed / tiered RK4, FNPAG adaptive RK45).
+    for (mode, kernel) in [
+        ("predguid", "rk4"),
+        ("fnpag", "rk45"),
+        ("constant-bank", "none"),
+    ] {
+        let o = aerocap(&[
+            "throughput",
+            "--cases",
+            "24",
+            "--json",
+            "--set",
+            &format!("guidance.mode={mode}"),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let f = |k: &str| {
+            v[k].as_f64()
+                .unwrap_or_else(|| panic!("{mode}: {k} in {v}"))
+        };
+        assert_eq!(v["predictor_kernel"], kernel, "{mode}");
+        let truth = f("truth_ns_per_lane_step");
+        let pred = f("predictor_ns_per_lane_step");
+        assert!(
+            truth > 0.0 && (pred > 0.0) == (kernel != "none"),
+            "{mode}: {v}"
+        );
+        let ns = f("lane_steps") * truth + f("predictor_lane_steps") * pred;
+        let limit = f("threads") * f("cases") / (ns * 1e-9);
+        assert!(
+            ((f("stepping_alone_cases_per_s") - limit) / limit).abs() < 1e-12,
+            "{mode}"
+        );
+        assert!((f("fraction_of_stepping_alone") - f("cases_per_s") / limit).abs() < 1e-12);
+        assert_eq!(f("truth_lane_steps_per_case"), f("lane_steps") / f("cases"));
+    }
+}
