@@ -20,9 +20,10 @@ pub struct StepCost {
 }
 
 /// Group steps per timing sample, and samples per kernel (the fastest counts: the others
-/// carry interruptions). About 40 ms per kernel at 60 ns a lane-step.
-const STEPS_PER_SAMPLE: usize = 20_000;
-const SAMPLES: usize = 5;
+/// carry interruptions; with 5 samples of 20,000 one run in four read 30 % slow on a shared
+/// 2-core EPYC). About 50 ms per kernel at 40 ns a lane-step and 8 lanes.
+const STEPS_PER_SAMPLE: usize = 10_000;
+const SAMPLES: usize = 15;
 
 /// Time the truth's and the predictor's step kernels on this machine (one thread).
 pub fn measure_step_cost(cfg: &RunConfig) -> StepCost {
