@@ -6,7 +6,7 @@
 
 use super::batch::BatchStats;
 use super::config::RunConfig;
-use aerocap_kernels::{rk4, rk45, Dynamics, F64v, LaneParams, State, LANES, V3};
+use aerocap_kernels::{rk4, rk45, Dynamics, F64v, HeatingModel, LaneParams, State, LANES, V3};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -38,9 +38,11 @@ pub fn measure_step_cost(cfg: &RunConfig) -> StepCost {
     let truth_ns = fastest_ns(|| {
         black_box(rk4::step(&truth, black_box(&y), &p, h));
     });
-    // The predictor flies still air (docs/physics.md, winds).
+    // The predictor flies still air (docs/physics.md, winds) and no heating, as it does in
+    // guidance::predictor::serve.
     let predictor = Dynamics {
         winds: None,
+        heating: HeatingModel::Off,
         ..truth
     };
     let adaptive = cfg
