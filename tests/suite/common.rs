@@ -36,6 +36,23 @@ pub fn tmpdir(name: &str) -> PathBuf {
     d
 }
 
+/// A scratch directory made for one test and removed when dropped (on success and on panic).
+pub struct ScratchDir(pub PathBuf);
+
+impl ScratchDir {
+    pub fn new(name: &str) -> ScratchDir {
+        let d = tmpdir(name);
+        std::fs::create_dir_all(&d).unwrap();
+        ScratchDir(d)
+    }
+}
+
+impl Drop for ScratchDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
 /// Every record batch of a Parquet file.
 pub fn read_batches(path: &Path) -> Vec<RecordBatch> {
     let f = std::fs::File::open(path).unwrap();

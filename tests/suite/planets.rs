@@ -173,7 +173,7 @@ fn validation_titan_envelope_is_yelle_min_max() {
 
 /// The Titan table with its high (or low) column as the mean: the profile an envelope weight
 /// of +1 (-1) should fly.
-fn titan_with_profile_as_mean(high: bool) -> std::path::PathBuf {
+fn titan_with_profile_as_mean(high: bool) -> (ScratchDir, std::path::PathBuf) {
     let text = include_str!("../../data/atmosphere/titan_gram_envelope.csv");
     let col = if high { 3 } else { 2 };
     let mut out = String::from("altitude_km,density_kg_m3\n");
@@ -181,11 +181,10 @@ fn titan_with_profile_as_mean(high: bool) -> std::path::PathBuf {
         let c: Vec<&str> = line.split(',').collect();
         out.push_str(&format!("{},{}\n", c[0], c[col]));
     }
-    let dir = tmpdir(if high { "titan-high" } else { "titan-low" });
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join("table.csv");
+    let dir = ScratchDir::new(if high { "titan-high" } else { "titan-low" });
+    let p = dir.0.join("table.csv");
     std::fs::write(&p, out).unwrap();
-    p
+    (dir, p)
 }
 
 #[test]
@@ -210,7 +209,8 @@ fn validation_profile_weight_flies_the_envelope_profile() {
         case.density_profile_weight = w;
         let by_weight = aerocap::engine::run_batch(&cfg, &[case]).remove(0).summary;
         let mut s2 = base.clone();
-        s2.atmosphere.table_file = titan_with_profile_as_mean(high).display().to_string();
+        let (_dir, table) = titan_with_profile_as_mean(high);
+        s2.atmosphere.table_file = table.display().to_string();
         // That table has no envelope to disperse (the Titan reference's profile sigma).
         s2.dispersions.density_profile_sigma = 0.0;
         let direct = run(&s2, false).summary;

@@ -6,16 +6,17 @@ use aerocap::engine::Outcome;
 use aerocap::setup::parse_with_overrides;
 
 /// A wind table file: rows of (altitude km, east m/s, north m/s).
-fn wind_file(name: &str, rows: &[(f64, f64, f64)]) -> String {
-    let dir = tmpdir(name);
-    std::fs::create_dir_all(&dir).unwrap();
+/// A wind table in a scratch directory (removed when the guard drops).
+fn wind_file(name: &str, rows: &[(f64, f64, f64)]) -> (ScratchDir, String) {
+    let dir = ScratchDir::new(name);
     let mut text = String::from("# test wind\naltitude_km,east_m_s,north_m_s\n");
     for (h, e, n) in rows {
         text.push_str(&format!("{h},{e},{n}\n"));
     }
-    let p = dir.join("wind.csv");
+    let p = dir.0.join("wind.csv");
     std::fs::write(&p, text).unwrap();
-    p.display().to_string()
+    let path = p.display().to_string();
+    (dir, path)
 }
 
 #[test]
@@ -28,7 +29,7 @@ fn validation_rigid_zonal_wind_is_a_faster_spinning_planet() {
     // and peaks to 1e-9; and the wind matters (the still-air case differs by kilometres).
     let d_omega = 1.0e-4; // rad/s: 340 m/s east at the surface
     let r = 3396.2;
-    let wind = wind_file(
+    let (_dir, wind) = wind_file(
         "rigid-wind",
         &[
             (0.0, d_omega * r * 1e3, 0.0),
@@ -74,7 +75,7 @@ fn regression_predguid_captures_in_a_zonal_wind() {
     // Closed loop: the default PredGuid case in a 100 m/s headwind / tailwind profile
     // (west below 60 km, east above; the predictor flies still air, the estimator absorbs
     // the difference): target match, pinned.
-    let wind = wind_file(
+    let (_dir, wind) = wind_file(
         "zonal-wind",
         &[
             (0.0, -100.0, 0.0),
@@ -105,7 +106,7 @@ const PINNED_WIND_APOAPSIS_KM: f64 = 498.0569702029511;
 fn validation_wind_scale_draws_are_normal_factors() {
     // 4,000 draws of sigma 0.2 on wind_scale 1.5: the case's scale is 1.5 (1 + x); the factors
     // have mean 1 (within 4 standard errors) and standard deviation 0.2 (within 5 %).
-    let wind = wind_file("wind-draws", &[(0.0, 10.0, 0.0), (100.0, 10.0, 0.0)]);
+    let (_dir, wind) = wind_file("wind-draws", &[(0.0, 10.0, 0.0), (100.0, 10.0, 0.0)]);
     let s = scenario(&[
         &format!("atmosphere.wind_table_file={wind}"),
         "atmosphere.wind_scale=1.5",
@@ -131,7 +132,7 @@ fn validation_wind_scale_draws_are_normal_factors() {
 
 #[test]
 fn cli_bad_wind_tables_are_rejected_naming_the_key() {
-    let bad = wind_file("wind-bad", &[(10.0, 1.0, 0.0), (5.0, 1.0, 0.0)]);
+    let (_dir, bad) = wind_file("wind-bad", &[(10.0, 1.0, 0.0), (5.0, 1.0, 0.0)]);
     for (file, expect) in [
         (bad.as_str(), "strictly increasing"),
         ("/nonexistent/wind.csv", "atmosphere.wind_table_file"),
