@@ -532,23 +532,12 @@ pub fn run_campaign(
             return Ok(finish_report(report, start));
         }
         let ids: Vec<u64> = (a..b).map(|j| shard.id(j)).collect();
-        let mut part_md = md.clone();
-        part_md.push(("aerocap.part".into(), k.to_string()));
-        let part = source.build(&cfg, &ids, &|id| o.histories.wants(id))?;
-        let recorded: Vec<bool> = ids.iter().map(|&id| o.histories.wants(id)).collect();
-        let mut side = expect;
-        side.histories_sha256 = fly_part(
-            part,
-            &ids,
-            &recorded,
-            &parts_dir,
-            k,
-            &part_md,
-            progress.counter(),
-        )?;
-        side.sha256 = sha256_file(&part_path(&parts_dir, k))?;
-        // The sidecar last: a part without one was interrupted and is recomputed.
-        write_sidecar(&parts_dir, &side)?;
+        let part = NewPart {
+            parts_dir: &parts_dir,
+            md: &md,
+            side: expect,
+        };
+        part.fly(source, &cfg, o, &ids, progress.counter())?;
         report.cases_run += b - a;
         new_parts += 1;
     }
@@ -561,6 +550,37 @@ pub fn run_campaign(
     report.stats = Some(stats);
     report.complete = true;
     Ok(finish_report(report, start))
+}
+
+/// A part that is not on disk yet: where it goes, the campaign's metadata and the sidecar it
+/// will carry.
+struct NewPart<'a> {
+    parts_dir: &'a Path,
+    md: &'a [(String, String)],
+    side: PartSidecar,
+}
+
+impl NewPart<'_> {
+    /// Build the cases `ids`, fly them to the part's Parquet file, hash it and write the
+    /// sidecar last: a part without one was interrupted and is recomputed.
+    fn fly(
+        mut self,
+        source: &dyn CaseSource,
+        cfg: &Arc<RunConfig>,
+        o: &CampaignOptions,
+        ids: &[u64],
+        done: &std::sync::atomic::AtomicU64,
+    ) -> Result<(), CampaignError> {
+        let k = self.side.part;
+        let mut part_md = self.md.to_vec();
+        part_md.push(("aerocap.part".into(), k.to_string()));
+        let part = source.build(cfg, ids, &|id| o.histories.wants(id))?;
+        let recorded: Vec<bool> = ids.iter().map(|&id| o.histories.wants(id)).collect();
+        self.side.histories_sha256 =
+            fly_part(part, ids, &recorded, self.parts_dir, k, &part_md, done)?;
+        self.side.sha256 = sha256_file(&part_path(self.parts_dir, k))?;
+        Ok(write_sidecar(self.parts_dir, &self.side)?)
+    }
 }
 
 /// Record the published outputs' hashes in the manifest and mark the campaign complete.
