@@ -59,8 +59,13 @@ fn init_font() {
 /// Why a figure was not written.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
-    #[error("plot {path}: {message}")]
-    Io { path: String, message: String },
+    /// Writing the file failed (its I/O or image-encoder error is the source).
+    #[error("plot {path}: {source}")]
+    Io {
+        path: String,
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync + 'static>,
+    },
     #[error("plot: {0}")]
     Draw(String),
     /// The dataset a plot reads could not be read.
@@ -69,10 +74,10 @@ pub enum PlotError {
 }
 
 impl PlotError {
-    fn io(path: &Path, e: impl std::fmt::Display) -> PlotError {
+    fn io(path: &Path, e: impl std::error::Error + Send + Sync + 'static) -> PlotError {
         PlotError::Io {
             path: path.display().to_string(),
-            message: e.to_string(),
+            source: Box::new(e),
         }
     }
     /// A drawing-backend error.
@@ -160,6 +165,23 @@ pub fn svg_and_png(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A plot that cannot be written says where and keeps the I/O error as its source (not
+    /// its text): here the output folder's parent is a regular file.
+    #[test]
+    fn regression_plot_io_errors_keep_their_source() {
+        let file = std::env::temp_dir().join(format!("aerocap-plot-io-{}", std::process::id()));
+        std::fs::write(&file, "not a folder").unwrap();
+        let stem = file.join("sub").join("chart");
+        let err = svg_and_png(&stem, (10, 10), |_| Ok(()), |_| Ok(())).unwrap_err();
+        let _ = std::fs::remove_file(&file);
+        assert!(err.to_string().starts_with("plot "), "{err}");
+        let source = std::error::Error::source(&err).expect("an I/O source");
+        let io = source
+            .downcast_ref::<std::io::Error>()
+            .expect("the source is the std::io::Error");
+        assert_eq!(io.kind(), std::io::ErrorKind::NotADirectory, "{io:?}");
+    }
 
     /// Issue 24 ("clean tick labels"): the labels plotters printed as "400.0".
     #[test]
