@@ -160,13 +160,15 @@ fn validation_feasibility_rows_are_the_corridor_and_widen_with_lift() {
 
 #[test]
 fn validation_feasibility_reproduces_amat_titan_chart() {
-    // AMAT's Titan feasibility chart (Lu & Saikia 2018 Fig. 16 as the open AMAT tool
+    // AMAT's Titan feasibility chart, its corridor edges and peak g (Lu & Saikia 2018 Fig. 16 as the open AMAT tool
     // reproduces it; Girija et al. 2021, AMAT data/luSaikia2018a, run BC90RAP1700): a
     // 90 kg/m^2 vehicle from 1,000 km towards a 1,700 km apoapsis, the undershoot (full lift
     // up) and overshoot (full lift down) entry angles at planet-relative speed
     // sqrt(v_inf^2 + 2 mu / r) and heading due east, flown in AMAT's Titan-GRAM average
     // profile (builtin:titan_gram_avg_amat). Rows v_inf = 4, 6, 12, 16 km/s; L/D 0.1, 0.3, 1.0
     // (v_inf 6, L/D 0.3: next to the Titan reference vehicle, 6.5 km/s and L/D 0.25).
+    // The peak g of the two limiting trajectories against AMAT's acc_net_g_max array of the
+    // same run: 0.5 % (observed 0.02-0.42 %, aerocap higher, as its undershoot is steeper).
     // Tolerances: overshoot 0.005 deg (observed: 0.0026 at most), undershoot 0.06 deg
     // (observed: 0.004 at L/D 0.1, 0.010 at 0.3, 0.024-0.053 at 1.0, aerocap steeper). The
     // undershoot residual does not move with aerocap's step (0.5 s and 0.1 s agree to 1e-6
@@ -174,37 +176,38 @@ fn validation_feasibility_reproduces_amat_titan_chart() {
     // of the deep lift-up pass. What would fail (same rows): aerocap's own Titan atmosphere
     // moves the edges by up to 0.19 deg, a non-rotating planet by up to 0.17, a heading due
     // north by up to 0.12.
-    const AMAT: [(f64, [(f64, f64); 3]); 4] = [
+    // (v_inf, [(undershoot deg, overshoot deg, peak g of the two limiting trajectories)]).
+    const AMAT: [(f64, [(f64, f64, f64); 3]); 4] = [
         (
             4.0,
             [
-                (-34.5251, -33.5100),
-                (-35.9250, -32.7798),
-                (-45.0527, -31.3688),
+                (-34.5251, -33.5100, 1.0321),
+                (-35.9250, -32.7798, 1.3754),
+                (-45.0527, -31.3688, 4.0531),
             ],
         ),
         (
             6.0,
             [
-                (-36.3033, -34.9490),
-                (-38.3289, -34.0581),
-                (-52.5273, -32.4999),
+                (-36.3033, -34.9490, 2.4892),
+                (-38.3289, -34.0581, 3.5071),
+                (-52.5273, -32.4999, 11.3823),
             ],
         ),
         (
             12.0,
             [
-                (-38.1962, -36.1639),
-                (-41.7230, -35.0407),
-                (-67.3842, -33.3408),
+                (-38.1962, -36.1639, 11.7712),
+                (-41.7230, -35.0407, 18.3281),
+                (-67.3842, -33.3408, 64.1150),
             ],
         ),
         (
             16.0,
             [
-                (-38.7307, -36.3975),
-                (-43.0283, -35.2013),
-                (-73.8941, -33.4730),
+                (-38.7307, -36.3975, 22.3988),
+                (-43.0283, -35.2013, 36.2918),
+                (-73.8941, -33.4730, 126.4190),
             ],
         ),
     ];
@@ -228,15 +231,20 @@ fn validation_feasibility_reproduces_amat_titan_chart() {
         .collect();
     let axes = FeasibilityAxes::new(&s, Speeds::Interface(speeds), lds.clone(), vec![90.0]);
     let pts = feasibility(&s, &axes, (-89.0, -0.5), 1e-4).unwrap();
-    let (mut worst_under, mut worst_over) = (0.0_f64, 0.0_f64);
+    let (mut worst_under, mut worst_over, mut worst_g) = (0.0_f64, 0.0_f64, 0.0_f64);
     for (i, (v_inf, row)) in AMAT.iter().enumerate() {
-        for (j, &(under, over)) in row.iter().enumerate() {
+        for (j, &(under, over, amat_g)) in row.iter().enumerate() {
             let p = &pts[i * lds.len() + j];
             let c = &p.corridor;
             let (u, o) = (c.fpa_undershoot_deg.unwrap(), c.fpa_overshoot_deg.unwrap());
+            let g = p
+                .undershoot
+                .peak_g_load
+                .unwrap()
+                .max(p.overshoot.peak_g_load.unwrap());
             println!(
                 "v_inf {v_inf} L/D {}: undershoot {u:.4} ({:+.4}), overshoot {o:.4} ({:+.4}), \
-                 width {:.4} vs {:.4}",
+                 width {:.4} vs {:.4}, peak g {g:.4}",
                 lds[j],
                 u - under,
                 o - over,
@@ -244,6 +252,7 @@ fn validation_feasibility_reproduces_amat_titan_chart() {
                 over - under
             );
             worst_under = worst_under.max((u - under).abs());
+            worst_g = worst_g.max(rel(g, amat_g));
             worst_over = worst_over.max((o - over).abs());
         }
     }
