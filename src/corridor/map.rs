@@ -29,8 +29,14 @@ pub const THEORETICAL_EDGE_COLOR: RGBColor = RGBColor(0, 0, 0);
 /// The steep edge of the corridor within the limits, where it is steeper-bounded by a limit.
 pub const LIMIT_EDGE_COLOR: RGBColor = RGBColor(255, 215, 0);
 
-/// One edge to draw: its label, colour, and the (FPA, speed) point of each speed that has it.
-type Edge = (&'static str, RGBColor, Vec<(f64, f64)>);
+/// One edge to draw: its legend entry (None: it shares the entry of the edge before it, as
+/// the lift-down edge shares the lift-up edge's colour and "theoretical corridor"), colour,
+/// and the (FPA, speed) point of each speed that has it.
+struct Edge {
+    legend: Option<&'static str>,
+    color: RGBColor,
+    points: Vec<(f64, f64)>,
+}
 
 /// The edges to draw.
 fn edges(theoretical: &[TheoreticalCorridor]) -> [Edge; 3] {
@@ -41,21 +47,21 @@ fn edges(theoretical: &[TheoreticalCorridor]) -> [Edge; 3] {
             .collect()
     };
     [
-        (
-            "theoretical: lift up",
-            THEORETICAL_EDGE_COLOR,
-            line(|t| t.fpa_undershoot_deg),
-        ),
-        (
-            "theoretical: lift down",
-            THEORETICAL_EDGE_COLOR,
-            line(|t| t.fpa_overshoot_deg),
-        ),
-        (
-            "within the limits",
-            LIMIT_EDGE_COLOR,
-            line(|t| t.fpa_constrained_steep_deg),
-        ),
+        Edge {
+            legend: Some("theoretical corridor"),
+            color: THEORETICAL_EDGE_COLOR,
+            points: line(|t| t.fpa_undershoot_deg),
+        },
+        Edge {
+            legend: None,
+            color: THEORETICAL_EDGE_COLOR,
+            points: line(|t| t.fpa_overshoot_deg),
+        },
+        Edge {
+            legend: Some("within the limits"),
+            color: LIMIT_EDGE_COLOR,
+            points: line(|t| t.fpa_constrained_steep_deg),
+        },
     ]
 }
 
@@ -116,7 +122,7 @@ fn draw<DB: DrawingBackend>(
         }))
         .map_err(e)?;
     let lines = edges(theoretical);
-    for (_, color, points) in &lines {
+    for Edge { color, points, .. } in &lines {
         let inside = points
             .iter()
             .filter(|(x, y)| (x0..=x1).contains(x) && (y0..=y1).contains(y));
@@ -159,12 +165,9 @@ fn draw_legend<DB: DrawingBackend>(
     // One legend entry per colour: the lift-down edge shares the lift-up edge's.
     let shown = lines
         .iter()
-        .filter(|l| !l.2.is_empty() && l.0 != "theoretical: lift down");
-    for (label, color, _) in shown {
-        let text = match *label {
-            "theoretical: lift up" => "theoretical corridor",
-            other => other,
-        };
+        .filter(|l| !l.points.is_empty())
+        .filter_map(|l| Some((l.legend?, l.color)));
+    for (text, color) in shown {
         legend
             .draw(&Rectangle::new([(10, y + 7), (30, y + 11)], color.filled()))
             .map_err(e)?;
