@@ -177,7 +177,8 @@ fn validation_feasibility_reproduces_amat_titan_chart() {
     // moves the edges by up to 0.19 deg, a non-rotating planet by up to 0.17, a heading due
     // north by up to 0.12.
     // (v_inf, [(undershoot deg, overshoot deg, peak g of the two limiting trajectories)]).
-    const AMAT: [(f64, [(f64, f64, f64); 3]); 4] = [
+    type Row = (f64, [(f64, f64, f64); 3]);
+    const AMAT: [Row; 4] = [
         (
             4.0,
             [
