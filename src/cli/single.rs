@@ -107,7 +107,7 @@ pub fn throughput(
             "lanes": aerocap::kernels::LANES,
             "truth_lane_steps_per_case": st.lane_steps as f64 / st.cases as f64,
             "truth_ns_per_lane_step": cost.truth_ns_per_lane_step,
-            "predictor_kernel": cost.predictor_kernel,
+            "predictor_kernel": cost.predictor_kernel.as_str(),
             "predictor_ns_per_lane_step": cost.predictor_ns_per_lane_step,
             "stepping_alone_cases_per_s": limit,
             "fraction_of_stepping_alone": st.cases_per_s() / limit,
@@ -147,13 +147,13 @@ fn limit_line(
     cost: &aerocap::engine::StepCost,
     limit: f64,
 ) -> String {
-    let predictor = if cost.predictor_kernel == "none" {
-        String::new()
-    } else {
-        format!(
+    let predictor = match cost.predictor_kernel {
+        aerocap::engine::PredictorKernel::None => String::new(),
+        k => format!(
             ", predictor {} {:.1} ns",
-            cost.predictor_kernel, cost.predictor_ns_per_lane_step
-        )
+            k.as_str(),
+            cost.predictor_ns_per_lane_step
+        ),
     };
     format!(
         "limit: stepping alone (truth rk4 {:.1} ns{predictor} per lane-step, timed here on one thread) \

@@ -10,13 +10,34 @@ use aerocap_kernels::{rk4, rk45, Dynamics, F64v, HeatingModel, LaneParams, State
 use std::hint::black_box;
 use std::time::Instant;
 
+/// The kernel a batch's predictor steps with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PredictorKernel {
+    /// Open loop: no predictor.
+    None,
+    /// Fixed or density-tiered RK4 steps.
+    Rk4,
+    /// The adaptive Dormand-Prince 5(4) pair.
+    Rk45,
+}
+
+impl PredictorKernel {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PredictorKernel::None => "none",
+            PredictorKernel::Rk4 => "rk4",
+            PredictorKernel::Rk45 => "rk45",
+        }
+    }
+}
+
 /// Measured cost of one lane-step (one case advanced one step), ns.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepCost {
     pub truth_ns_per_lane_step: f64,
+    /// 0 when there is no predictor.
     pub predictor_ns_per_lane_step: f64,
-    /// The predictor's kernel: "rk4" or "rk45" (adaptive), "none" open loop.
-    pub predictor_kernel: &'static str,
+    pub predictor_kernel: PredictorKernel,
 }
 
 /// Group steps per timing sample, and samples per kernel (the fastest counts: the others
@@ -50,9 +71,9 @@ pub fn measure_step_cost(cfg: &RunConfig) -> StepCost {
         .as_ref()
         .map(|law| law.predictor().adaptive.is_some());
     let (kernel, predictor_ns) = match adaptive {
-        None => ("none", 0.0),
+        None => (PredictorKernel::None, 0.0),
         Some(false) => (
-            "rk4",
+            PredictorKernel::Rk4,
             fastest_ns(|| {
                 black_box(rk4::step(&predictor, black_box(&y), &p, h));
             }),
@@ -62,7 +83,7 @@ pub fn measure_step_cost(cfg: &RunConfig) -> StepCost {
             // costs the six evaluations rk45::step makes.
             let k1 = predictor.derivative(&y, &p);
             (
-                "rk45",
+                PredictorKernel::Rk45,
                 fastest_ns(|| {
                     black_box(rk45::step(&predictor, black_box(&y), &k1, &p, h));
                 }),
