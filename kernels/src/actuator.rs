@@ -76,6 +76,16 @@ pub fn wrap_pi(x: F64v) -> F64v {
         .select(w - tau, w)
 }
 
+/// Lanes whose bank is still moving: away from `target` (on the circle: a bank at +-pi is
+/// at a target of -+pi) or turning.
+#[inline(always)]
+pub fn moving(s: BankState, target: F64v) -> F64v {
+    wrap_pi(s.bank_rad - target)
+        .abs()
+        .simd_gt(F64v::splat(1e-9))
+        | s.rate_rad_s.simd_ne(F64v::ZERO)
+}
+
 /// Advance every lane by `dt` towards `target`; returns the new state and the bank at
 /// mid-step.
 #[inline(always)]

@@ -10,9 +10,41 @@
 //! stage times c_i are not needed.
 
 use crate::atmosphere::DensityModel;
-use crate::eom::{Derivative, Dynamics, LaneParams, State};
+use crate::eom::{Derivative, Diagnostics, Dynamics, LaneParams, State};
+use crate::fastmath;
 use crate::vec3::V3;
 use crate::F64v;
+
+/// Step-size control: the standard safety factor and growth limits (Hairer, Norsett &
+/// Wanner, Solving ODEs I, II.4).
+const SAFETY: f64 = 0.9;
+const GROW_MAX: f64 = 4.0;
+const SHRINK_MIN: f64 = 0.2;
+/// Smallest adaptive step, s: a step this short is accepted whatever its error.
+pub const MIN_STEP_S: f64 = 1e-3;
+
+/// The error allowed per step: the largest position (km) and velocity (km/s) component.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    pub position_km: f64,
+    pub velocity_km_s: f64,
+}
+
+/// Whether each lane's step of length `h` with error estimates `er` (km), `ev` (km/s) is
+/// accepted, and the step the control proposes next:
+/// h_next = h * clamp(0.9 err^(-1/5), 0.2, 4), err = max(er / tol_r, ev / tol_v), with a
+/// finite guard for err = 0. The root within 1e-5 by Newton steps (a general power was 3 %
+/// of the FNPAG Monte Carlo's instructions): the same step sequence in practice, bit for
+/// bit the same each run.
+#[inline(always)]
+pub fn control(h: F64v, er: F64v, ev: F64v, tol: Tolerance) -> (F64v, F64v) {
+    let err = (er / F64v::splat(tol.position_km)).max(ev / F64v::splat(tol.velocity_km_s));
+    let ok = err.simd_le(F64v::ONE) | h.simd_le(F64v::splat(MIN_STEP_S));
+    let fac = (F64v::splat(SAFETY) * fastmath::inv_fifth_root(err.max(F64v::splat(1e-12))))
+        .max(F64v::splat(SHRINK_MIN))
+        .min(F64v::splat(GROW_MAX));
+    (ok, (h * fac).max(F64v::splat(MIN_STEP_S)))
+}
 
 const A21: f64 = 1.0 / 5.0;
 const A31: f64 = 3.0 / 40.0;
@@ -65,23 +97,18 @@ fn combine(y: &State, h: F64v, terms: &[(f64, &Derivative)]) -> State {
     }
 }
 
-#[inline(always)]
-fn max_abs(a: V3) -> F64v {
-    a.x.abs().max(a.y.abs()).max(a.z.abs())
-}
+/// The stages k2..k6 of one step (k1 is the caller's).
+pub type Stages = [Derivative; 5];
 
-/// One step of every lane with its own `h`. `k1` is the derivative at `y` (pass the last
-/// accepted step's `k7` to skip an evaluation). Returns the fifth-order state, the error
-/// estimate of position (km) and velocity (km/s) as the largest component, and `k7`, the
-/// derivative at the new state.
+/// The fifth-order solution of one step and the stages k2..k6 it was built from.
 #[inline(always)]
-pub fn step<A: DensityModel>(
+pub fn solution<A: DensityModel>(
     dy: &Dynamics<'_, A>,
     y: &State,
     k1: &Derivative,
     p: &LaneParams,
     h: F64v,
-) -> (State, F64v, F64v, Derivative) {
+) -> (State, Stages) {
     let k2 = dy.derivative(&combine(y, h, &[(A21, k1)]), p);
     let k3 = dy.derivative(&combine(y, h, &[(A31, k1), (A32, &k2)]), p);
     let k4 = dy.derivative(&combine(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]), p);
@@ -102,24 +129,90 @@ pub fn step<A: DensityModel>(
         h,
         &[(B1, k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)],
     );
-    let k7 = dy.derivative(&y5, p);
+    (y5, [k2, k3, k4, k5, k6])
+}
+
+/// The fifth-order state only (five evaluations; event location re-integrates with it).
+#[inline(always)]
+pub fn step_solution<A: DensityModel>(
+    dy: &Dynamics<'_, A>,
+    y: &State,
+    k1: &Derivative,
+    p: &LaneParams,
+    h: F64v,
+) -> State {
+    solution(dy, y, k1, p, h).0
+}
+
+/// The local error estimate (fifth minus fourth order) of a step from its stages and `k7`,
+/// the derivative at the fifth-order state: the whole error state.
+#[inline(always)]
+pub fn error(h: F64v, k1: &Derivative, stages: &Stages, k7: &Derivative) -> State {
+    let [_, k3, k4, k5, k6] = stages;
     let zero = State {
         r: V3::splat([0.0; 3]),
         v: V3::splat([0.0; 3]),
         heat_load_j_cm2: F64v::ZERO,
         time_s: F64v::ZERO,
     };
-    let e = combine(
+    combine(
         &zero,
         h,
-        &[
-            (E1, k1),
-            (E3, &k3),
-            (E4, &k4),
-            (E5, &k5),
-            (E6, &k6),
-            (E7, &k7),
-        ],
-    );
+        &[(E1, k1), (E3, k3), (E4, k4), (E5, k5), (E6, k6), (E7, k7)],
+    )
+}
+
+/// The largest component of a position or velocity error.
+#[inline(always)]
+pub fn max_abs(a: V3) -> F64v {
+    a.x.abs().max(a.y.abs()).max(a.z.abs())
+}
+
+/// One step of every lane with its own `h`. `k1` is the derivative at `y` (pass the last
+/// accepted step's `k7` to skip an evaluation). Returns the fifth-order state, the error
+/// estimate of position (km) and velocity (km/s) as the largest component, and `k7`, the
+/// derivative at the new state.
+#[inline(always)]
+pub fn step<A: DensityModel>(
+    dy: &Dynamics<'_, A>,
+    y: &State,
+    k1: &Derivative,
+    p: &LaneParams,
+    h: F64v,
+) -> (State, F64v, F64v, Derivative) {
+    let (y5, stages) = solution(dy, y, k1, p, h);
+    let k7 = dy.derivative(&y5, p);
+    let e = error(h, k1, &stages, &k7);
     (y5, max_abs(e.r), max_abs(e.v), k7)
+}
+
+/// One attempt of the adaptive truth: its fifth-order state and error estimate, with the
+/// flight quantities at both ends (from k1 and k7, free) and k1 for event location.
+pub struct TruthStep {
+    pub y: State,
+    pub error: State,
+    pub k1: Derivative,
+    pub start: Diagnostics,
+    pub end: Diagnostics,
+}
+
+/// Seven evaluations: k1 and k7 with their diagnostics, the five stages between.
+#[inline(always)]
+pub fn step_with_diagnostics<A: DensityModel>(
+    dy: &Dynamics<'_, A>,
+    y: &State,
+    p: &LaneParams,
+    h: F64v,
+) -> TruthStep {
+    let (k1, start) = dy.derivative_with_diagnostics(y, p);
+    let (y5, stages) = solution(dy, y, &k1, p, h);
+    let (k7, end) = dy.derivative_with_diagnostics(&y5, p);
+    let error = error(h, &k1, &stages, &k7);
+    TruthStep {
+        y: y5,
+        error,
+        k1,
+        start,
+        end,
+    }
 }

@@ -2,17 +2,8 @@
 
 use super::lanes::Lanes;
 use super::table::{Adaptive, PredictorSettings};
-use aerocap_kernels::actuator::{slew, wrap_pi, BankLimits, BankState};
-use aerocap_kernels::fastmath;
+use aerocap_kernels::actuator::{moving, slew, BankLimits, BankState};
 use aerocap_kernels::{rk4, rk45, DensityModel, Dynamics, F64v, State, V3};
-
-/// Step-size control: the standard safety factor and growth limits (Hairer, Norsett &
-/// Wanner, Solving ODEs I, II.4).
-const SAFETY: f64 = 0.9;
-const GROW_MAX: f64 = 4.0;
-const SHRINK_MIN: f64 = 0.2;
-/// Smallest adaptive step, s: a step this short is accepted whatever its error.
-const MIN_STEP_S: f64 = 1e-3;
 
 /// One attempted step of every slot.
 pub(super) struct Advanced {
@@ -43,11 +34,7 @@ pub(super) fn advance<A: DensityModel>(
     let before = v.t.simd_lt(v.switch);
     let target = before.select(v.first, v.second);
     if !ideal {
-        // On the circle: a bank at +-pi is at a target of -+pi (kept in [-pi, pi)).
-        let moving = wrap_pi(v.act.bank_rad - target)
-            .abs()
-            .simd_gt(F64v::splat(1e-9))
-            | v.act.rate_rad_s.simd_ne(F64v::ZERO);
+        let moving = moving(v.act, target);
         h = moving.select(h.min(F64v::splat(settings.actuator_step_s)), h);
     }
     // A step that would cross the profile switch ends on it.
@@ -103,17 +90,7 @@ fn dormand_prince<A: DensityModel>(
         v.k
     };
     let (y5, er, ev, k7) = rk45::step(dy, &v.y, &k1, &v.p, h);
-    let err = (er / F64v::splat(a.position_tolerance_km))
-        .max(ev / F64v::splat(a.velocity_tolerance_km_s));
-    let ok = err.simd_le(F64v::ONE) | h.simd_le(F64v::splat(MIN_STEP_S));
-    // h_next = h * clamp(0.9 err^(-1/5), 0.2, 4); a finite guard for err = 0. The
-    // root within 1e-5 by Newton steps (a general power was 3 % of the FNPAG Monte
-    // Carlo's instructions): the same step sequence in practice (2,467 predictor steps
-    // per case either way), bit for bit the same each run.
-    let fac = (F64v::splat(SAFETY) * fastmath::inv_fifth_root(err.max(F64v::splat(1e-12))))
-        .max(F64v::splat(SHRINK_MIN))
-        .min(F64v::splat(GROW_MAX));
-    let next = (h * fac).max(F64v::splat(MIN_STEP_S));
+    let (ok, next) = rk45::control(h, er, ev, a.tolerance());
     // After an accepted cut step the next one starts from the step size the control
     // wanted before the cut.
     let grown = (cut & ok).select(v.h.max(next), next);

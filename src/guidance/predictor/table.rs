@@ -39,6 +39,15 @@ pub struct Adaptive {
     pub max_step_s: f64,
 }
 
+impl Adaptive {
+    pub fn tolerance(&self) -> aerocap_kernels::rk45::Tolerance {
+        aerocap_kernels::rk45::Tolerance {
+            position_km: self.position_tolerance_km,
+            velocity_km_s: self.velocity_tolerance_km_s,
+        }
+    }
+}
+
 /// A law's `predictor` sub-table (`[guidance.<law>.predictor]`), as written.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
