@@ -29,6 +29,16 @@ impl BankProgram {
             BankProgram::ClosedLoop => f64::NAN, // set by the guidance state machine
         }
     }
+    /// The first time after `t_s` at which the program's bank changes (infinite: never).
+    pub fn next_switch_s(&self, t_s: f64) -> f64 {
+        match self {
+            BankProgram::Schedule { time_s, .. } => {
+                let k = time_s.partition_point(|&x| x <= t_s);
+                time_s.get(k).copied().unwrap_or(f64::INFINITY)
+            }
+            _ => f64::INFINITY,
+        }
+    }
     /// Open-loop programs that change with time.
     pub fn is_schedule(&self) -> bool {
         matches!(self, BankProgram::Schedule { .. })

@@ -5,6 +5,7 @@
 
 use super::case::{BankProgram, CaseSpec};
 use super::config::RunConfig;
+use super::config::TruthIntegrator;
 use super::diagnostics::{CaseDiagnostics, GuidanceDiagnostics, PerturbationDiagnostics};
 use super::events;
 use super::gauss_markov::{decay, normal_pairs, GmLane};
@@ -16,8 +17,8 @@ use super::record::Trajectory;
 use super::summary::{summarize, ExitState, LaneEnd, LaneStatus};
 use super::CaseOutput;
 use crate::guidance::law::{LaneStart, Via};
-use aerocap_kernels::actuator::slew;
-use aerocap_kernels::{rk4, AtmosphereModel, Dynamics, F64v, State, LANES};
+use aerocap_kernels::actuator::{slew, BankState};
+use aerocap_kernels::{rk4, AtmosphereModel, Diagnostics, Dynamics, F64v, State, LANES};
 use glam::DVec3;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -30,9 +31,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 pub const GROUPS_PER_CHUNK: usize = 64;
 
 /// What every step of a chunk shares.
-struct StepCtx<'a> {
-    cfg: &'a RunConfig,
-    dy: Dynamics<'a, AtmosphereModel>,
+pub(super) struct StepCtx<'a> {
+    pub(super) cfg: &'a RunConfig,
+    pub(super) dy: Dynamics<'a, AtmosphereModel>,
     /// Atmosphere on: exits are located (and end the lane when `sim.stop_at_exit`).
     detect_exit: bool,
     iface: f64,
@@ -48,7 +49,7 @@ impl Group {
         }
     }
 
-    fn active_flags(&self) -> [bool; LANES] {
+    pub(super) fn active_flags(&self) -> [bool; LANES] {
         std::array::from_fn(|i| self.slots[i].is_some())
     }
 
@@ -71,6 +72,9 @@ impl Group {
             .as_ref()
             .map_or_else(|| c.bank.bank_at_rad(0.0), |g| g.initial_bank_rad());
         self.lanes.load(cfg, lane, c, bank);
+        if let TruthIntegrator::Adaptive(a) = cfg.integrator {
+            set(&mut self.lanes.h_next, lane, cfg.step_s.min(a.max_step_s));
+        }
         let gm = c.density_gm.map(|spec| GmLane::new(spec, c.density_scale));
         let diag = guidance.is_some().then(GuidanceDiagnostics::new);
         let perturbation = gm.is_some().then(PerturbationDiagnostics::default);
@@ -84,6 +88,7 @@ impl Group {
             density_step: c.density_step,
             case: index,
             steps: 0,
+            passes: 0,
             trajectory: c
                 .record
                 .then(|| Trajectory::new(c.r0_km, c.v0_km_s, c.trajectory_sink.clone())),
@@ -137,8 +142,22 @@ impl Group {
         }
     }
 
-    /// One integration step of every active lane, with events and lane ends.
+    /// Every active lane's integration to the chunk's next step, with events and lane ends.
     fn step(
+        &mut self,
+        ctx: &StepCtx,
+        cases: &[CaseSpec],
+        out: &mut [Option<CaseOutput>],
+        counters: &mut GroupCounters,
+    ) {
+        match ctx.cfg.integrator {
+            TruthIntegrator::Rk4 => self.step_rk4(ctx, out, counters),
+            TruthIntegrator::Adaptive(a) => self.advance_adaptive(ctx, cases, out, counters, a),
+        }
+    }
+
+    /// One fixed RK4 step of every active lane.
+    fn step_rk4(
         &mut self,
         ctx: &StepCtx,
         out: &mut [Option<CaseOutput>],
@@ -148,47 +167,81 @@ impl Group {
         let dy = &ctx.dy;
         let active = mask_of(self.active_flags());
         let h = F64v::splat(cfg.step_s).min(F64v::splat(cfg.max_time_s) - self.lanes.t);
-        self.advance_density(ctx, h);
-        // The actuator: the bank at mid-step is what the step flies.
-        let act1 = if cfg.actuator.is_ideal() {
-            None
-        } else {
-            let lanes = &mut self.lanes;
-            let (a1, mid) = slew(lanes.act, lanes.bank_cmd, lanes.via, h, cfg.actuator);
-            let (s, c) = mid.sin_cos();
-            lanes.p.cos_bank = active.select(c, lanes.p.cos_bank);
-            lanes.p.sin_bank = active.select(s, lanes.p.sin_bank);
-            Some(a1)
-        };
+        self.advance_density(ctx, h, active);
+        let act1 = self.slew_actuator(cfg, active, h);
         dead_reckoning(dy, &self.lanes, &mut self.slots, active, h);
         let (y1, d0) = rk4::step_with_diagnostics(dy, &self.lanes.y, &self.lanes.p, h);
         counters.group_steps += 1;
         counters.group_derivative_evals += 4;
         self.lanes.accumulate(active, &d0);
-        for (lane, slot) in self.slots.iter_mut().enumerate() {
-            if let Some(s) = slot.as_mut() {
+        // Every fixed step lasts as long (a time limit's last aside): equal weights.
+        self.perturbation_step(active, &d0, F64v::ONE);
+        let (y0, p) = (self.lanes.y, self.lanes.p);
+        let t1 = self.lanes.t + h;
+        let located = self.locate_events(ctx, active, h, t1, y1, &d0, counters, |tau| {
+            rk4::step(dy, &y0, &p, tau)
+        });
+        let ev = self.commit(ctx, active, h, act1, located);
+        self.finish_step(ctx, active, &ev, out, counters);
+    }
+
+    /// The actuator: the bank at mid-step is what the step flies (None: ideal actuator).
+    pub(super) fn slew_actuator(
+        &mut self,
+        cfg: &RunConfig,
+        active: F64v,
+        h: F64v,
+    ) -> Option<BankState> {
+        if cfg.actuator.is_ideal() {
+            return None;
+        }
+        let lanes = &mut self.lanes;
+        let (a1, mid) = slew(lanes.act, lanes.bank_cmd, lanes.via, h, cfg.actuator);
+        let (s, c) = mid.sin_cos();
+        lanes.p.cos_bank = active.select(c, lanes.p.cos_bank);
+        lanes.p.sin_bank = active.select(s, lanes.p.sin_bank);
+        Some(a1)
+    }
+
+    /// The perturbation flown over the step by the lanes of `m`, with its weight.
+    pub(super) fn perturbation_step(&mut self, m: F64v, d0: &Diagnostics, weight: F64v) {
+        for lane in lanes_of(m) {
+            if let Some(s) = self.slots[lane].as_mut() {
                 if let (Some(p), Some(g)) = (s.perturbation.as_mut(), s.gm.as_ref()) {
-                    p.step(g.delta(), get(d0.dynamic_pressure_pa, lane));
+                    p.step(
+                        g.delta(),
+                        get(d0.dynamic_pressure_pa, lane),
+                        get(weight, lane),
+                    );
                 }
             }
         }
-        let located = self.locate_events(ctx, active, h, y1, &d0, counters);
-        let ev = self.commit(ctx, active, h, act1, located);
+    }
+
+    /// Step counts of the lanes that stepped, and the samples and lane ends.
+    pub(super) fn finish_step(
+        &mut self,
+        ctx: &StepCtx,
+        stepped: F64v,
+        ev: &Events,
+        out: &mut [Option<CaseOutput>],
+        counters: &mut GroupCounters,
+    ) {
         let mut any_record = false;
-        for lane in lanes_of(active) {
+        for lane in lanes_of(stepped) {
             let s = self.slots[lane].as_mut().expect("active lane has a slot");
             s.steps += 1;
             any_record |= s.trajectory.is_some();
         }
-        counters.lane_steps += active.to_bitmask().count_ones() as u64;
+        counters.lane_steps += stepped.to_bitmask().count_ones() as u64;
         if any_record || ev.ended.any() || ev.exit.any() {
-            self.end_of_step(ctx, &ev, out);
+            self.end_of_step(ctx, ev, out);
         }
     }
 
     /// The Gauss-Markov density: advance by this step's planet-relative path length; with the
     /// profile factor at the step's start altitude, held over the step.
-    fn advance_density(&mut self, ctx: &StepCtx, h: F64v) {
+    pub(super) fn advance_density(&mut self, ctx: &StepCtx, h: F64v, m: F64v) {
         let lanes = &mut self.lanes;
         let phi = self
             .slots
@@ -204,9 +257,11 @@ impl Group {
                 }));
                 decay(ctx.dy.relative_velocity(&lanes.y).norm() * h, inv_l)
             });
-        let pairs = phi.and_then(|_| gm_pairs(&mut self.slots));
-        for (lane, slot) in self.slots.iter_mut().enumerate() {
-            let Some(s) = slot.as_mut() else { continue };
+        let pairs = phi.and_then(|_| gm_pairs(&mut self.slots, m));
+        for lane in lanes_of(m) {
+            let Some(s) = self.slots[lane].as_mut() else {
+                continue;
+            };
             let first = s.steps == 0;
             if let (Some(g), Some(phi), false) = (s.gm.as_mut(), phi, first) {
                 let pair = pairs.map(|(a, b)| (get(a, lane), get(b, lane)));
@@ -218,15 +273,19 @@ impl Group {
         }
     }
 
-    /// The step's crashes and exits, located on the surface or the interface.
-    fn locate_events(
+    /// The step's crashes and exits, located on the surface or the interface (`step(tau)`:
+    /// the step's kernel from its start over tau; `t1`: each lane's time at the step's end).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn locate_events(
         &self,
         ctx: &StepCtx,
         active: F64v,
         h: F64v,
+        mut t1: F64v,
         mut y1: State,
-        d0: &aerocap_kernels::Diagnostics,
+        d0: &Diagnostics,
         counters: &mut GroupCounters,
+        step: impl Fn(F64v) -> State,
     ) -> Located {
         let lanes = &self.lanes;
         let radius = F64v::splat(ctx.cfg.planet.radius_km);
@@ -239,20 +298,19 @@ impl Group {
             F64v::ZERO
         };
         let event = crash | exit;
-        let mut t1 = lanes.t + h;
         if event.any() {
             let target = crash.select(F64v::ZERO, F64v::splat(ctx.iface));
             let (ye, tau, evals) = events::locate(
                 &ctx.dy,
                 &lanes.y,
-                &lanes.p,
                 h,
                 target,
                 d0.altitude_km - target,
                 alt1 - target,
                 event,
+                step,
             );
-            counters.group_derivative_evals += 4 * evals;
+            counters.group_derivative_evals += ctx.cfg.integrator.location_evals() * evals;
             y1 = State::select(event, &ye, &y1);
             t1 = event.select(lanes.t + tau, t1);
         }
@@ -267,12 +325,12 @@ impl Group {
 
     /// Commit the finite lanes' steps, arm or clear their interface flags, and say which
     /// lanes end.
-    fn commit(
+    pub(super) fn commit(
         &mut self,
         ctx: &StepCtx,
         active: F64v,
         h: F64v,
-        act1: Option<aerocap_kernels::actuator::BankState>,
+        act1: Option<BankState>,
         at: Located,
     ) -> Events {
         let cfg = ctx.cfg;
@@ -307,6 +365,7 @@ impl Group {
         }
         Events {
             commit,
+            located: event,
             ended,
             failed,
             crash: at.crash,
@@ -399,14 +458,14 @@ impl Group {
     }
 }
 
-/// The Box-Muller pairs of the Gauss-Markov lanes that advance this step and want one,
-/// in one vector (None: no lane wants one).
-fn gm_pairs(slots: &mut [Option<Slot>; LANES]) -> Option<(F64v, F64v)> {
+/// The Box-Muller pairs of the Gauss-Markov lanes of `m` that advance this step and want
+/// one, in one vector (None: no lane wants one).
+fn gm_pairs(slots: &mut [Option<Slot>; LANES], m: F64v) -> Option<(F64v, F64v)> {
     let mut any = false;
     let mut u1 = [0.5; LANES];
     let mut u2 = [0.5; LANES];
-    for (lane, slot) in slots.iter_mut().enumerate() {
-        let Some(s) = slot.as_mut().filter(|s| s.steps > 0) else {
+    for lane in lanes_of(m) {
+        let Some(s) = slots[lane].as_mut().filter(|s| s.steps > 0) else {
             continue;
         };
         if let Some(g) = s.gm.as_mut().filter(|g| g.wants_pair()) {
@@ -419,7 +478,7 @@ fn gm_pairs(slots: &mut [Option<Slot>; LANES]) -> Option<(F64v, F64v)> {
 
 /// Navigation errors grow over the step with the sensed acceleration at its start (only
 /// lanes that carry errors; the others read the truth).
-fn dead_reckoning(
+pub(super) fn dead_reckoning(
     dy: &Dynamics<'_, AtmosphereModel>,
     lanes: &Lanes,
     slots: &mut [Option<Slot>; LANES],
@@ -437,9 +496,8 @@ fn dead_reckoning(
     }
 }
 
-/// The masks of one step's outcome.
 /// A step's end states with its crashes and exits located.
-struct Located {
+pub(super) struct Located {
     y1: State,
     t1: F64v,
     /// Altitude at the unlocated step end, km.
@@ -448,13 +506,22 @@ struct Located {
     exit: F64v,
 }
 
-struct Events {
-    commit: F64v,
+/// The masks of one step's outcome.
+pub(super) struct Events {
+    pub(super) commit: F64v,
     ended: F64v,
     failed: F64v,
     crash: F64v,
     exit: F64v,
+    /// Lanes whose step's end a crash or exit moved.
+    located: F64v,
     h: F64v,
+}
+
+impl Events {
+    pub(super) fn located(&self) -> F64v {
+        self.located
+    }
 }
 
 /// Fly every case of `cases` to its end; results in input order.
@@ -522,7 +589,7 @@ pub(crate) fn run_chunk(
         for g in groups.iter_mut() {
             if g.slots.iter().any(Option::is_some) {
                 g.schedule_commands(&ctx, cases);
-                g.step(&ctx, &mut out, counters);
+                g.step(&ctx, cases, &mut out, counters);
             }
         }
     }

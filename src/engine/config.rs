@@ -37,6 +37,42 @@ impl TargetPlane {
     }
 }
 
+/// How the truth is integrated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TruthIntegrator {
+    /// Fixed-step classical RK4 at `RunConfig::step_s` (thesis section 3.4.3).
+    Rk4,
+    /// Dormand-Prince 5(4) with per-lane error control ([`super::adaptive`]).
+    Adaptive(AdaptiveTruth),
+}
+
+impl TruthIntegrator {
+    /// The step kernel's name in reports.
+    pub fn kernel_name(&self) -> &'static str {
+        match self {
+            TruthIntegrator::Rk4 => "rk4",
+            TruthIntegrator::Adaptive(_) => "rk45",
+        }
+    }
+
+    /// Derivative evaluations of one re-integration of a step's start (event location).
+    pub fn location_evals(&self) -> u64 {
+        match self {
+            TruthIntegrator::Rk4 => 4,
+            TruthIntegrator::Adaptive(_) => 5,
+        }
+    }
+}
+
+/// The adaptive truth's error control.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptiveTruth {
+    pub tolerance: aerocap_kernels::rk45::Tolerance,
+    /// Heat load error allowed per step, J/cm^2.
+    pub heat_load_tolerance_j_cm2: f64,
+    pub max_step_s: f64,
+}
+
 #[derive(Debug, Clone)]
 pub struct RunConfig {
     pub planet: Planet,
@@ -45,7 +81,9 @@ pub struct RunConfig {
     /// Winds of `atmosphere.wind_table_file` (None: still air).
     pub winds: Option<WindTable>,
     pub heating: HeatingModel,
+    /// The fixed step (RK4), and the grid of guidance passes and actuator moves (both).
     pub step_s: f64,
+    pub integrator: TruthIntegrator,
     pub max_time_s: f64,
     pub stop_at_exit: bool,
     pub lanes_per_group: usize,

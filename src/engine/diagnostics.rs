@@ -99,24 +99,27 @@ impl GuidanceDiagnostics {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) struct PerturbationDiagnostics {
     sum: f64,
+    weight: f64,
     steps: u64,
     peak_q_pa: f64,
     at_peak_q: f64,
 }
 
 impl PerturbationDiagnostics {
-    /// One step flown with perturbation `delta` at dynamic pressure `q_pa`.
-    pub fn step(&mut self, delta: f64, q_pa: f64) {
-        self.sum += delta;
+    /// One step flown with perturbation `delta` at dynamic pressure `q_pa`, weighted by
+    /// `weight` (its duration; 1 for every fixed step).
+    pub fn step(&mut self, delta: f64, q_pa: f64, weight: f64) {
+        self.sum += delta * weight;
+        self.weight += weight;
         self.steps += 1;
         if self.steps == 1 || q_pa > self.peak_q_pa {
             self.peak_q_pa = q_pa;
             self.at_peak_q = delta;
         }
     }
-    /// (mean over the steps, value at the step of peak dynamic pressure).
+    /// (mean over the steps by weight, value at the step of peak dynamic pressure).
     pub fn summary(&self) -> Option<(f64, f64)> {
-        (self.steps > 0).then(|| (self.sum / self.steps as f64, self.at_peak_q))
+        (self.steps > 0).then(|| (self.sum / self.weight, self.at_peak_q))
     }
 }
 

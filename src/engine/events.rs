@@ -1,12 +1,13 @@
 //! Event location inside a step: crash (altitude 0) and atmospheric exit (climbing through
 //! the interface). The event time is found per lane by the Illinois variant of regula falsi
-//! on tau in (0, h], re-integrating the step from its start with the same RK4 kernel, so the
-//! event state carries the integrator's full accuracy (not an interpolation).
+//! on tau in (0, h], re-integrating the step from its start with the step's own kernel (RK4,
+//! or the Dormand-Prince 5(4) solution of the adaptive truth), so the event state carries
+//! the integrator's full accuracy (not an interpolation).
 //!
 //! A lane stops iterating as soon as it converges, and a converged lane is never touched
 //! again, so its event time depends on its own values only (lane invariance).
 
-use aerocap_kernels::{rk4, DensityModel, Dynamics, F64v, LaneParams, State};
+use aerocap_kernels::{DensityModel, Dynamics, F64v, State};
 
 /// Altitude tolerance at the event, km (1 cm; far below any reported digit).
 pub const EVENT_ALTITUDE_TOL_KM: f64 = 1e-5;
@@ -22,18 +23,19 @@ fn altitude(dy: &Dynamics<'_, impl DensityModel>, s: &State) -> F64v {
 
 /// For lanes in `mask`, find tau in (0, h] where altitude = `target_km`, given the step start
 /// `y0` (altitude g0 + target) and the full-step end (g1 + target), with g0, g1 of opposite
-/// sign (or g1 = 0). Returns the event state and tau; lanes outside `mask` are unspecified.
-/// Also returns the number of RK4 re-integrations spent.
+/// sign (or g1 = 0). `step(tau)` integrates every lane from `y0` over its own tau. Returns
+/// the event state and tau; lanes outside `mask` are unspecified. Also returns the number
+/// of re-integrations spent.
 #[allow(clippy::too_many_arguments)]
 pub fn locate<A: DensityModel>(
     dy: &Dynamics<'_, A>,
     y0: &State,
-    p: &LaneParams,
     h: F64v,
     target_km: F64v,
     g0: F64v,
     g1: F64v,
     mask: F64v,
+    step: impl Fn(F64v) -> State,
 ) -> (State, F64v, u64) {
     let (mut a, mut ga) = (F64v::ZERO, g0);
     let (mut b, mut gb) = (h, g1);
@@ -45,7 +47,7 @@ pub fn locate<A: DensityModel>(
     let mut done = !mask | gb.abs().simd_lt(tol_alt);
     let mut evals = 0;
     if (done & mask).any() {
-        y_ev = State::select(done & mask, &rk4::step(dy, y0, p, h), &y_ev);
+        y_ev = State::select(done & mask, &step(h), &y_ev);
         evals += 1;
     }
     for _ in 0..EVENT_MAX_ITER {
@@ -58,7 +60,7 @@ pub fn locate<A: DensityModel>(
         let ok = denom.simd_ne(F64v::ZERO) & secant.is_finite();
         let c = ok.select(secant, mid);
         let c = done.select(tau, c);
-        let yc = rk4::step(dy, y0, p, c);
+        let yc = step(c);
         evals += 1;
         let gc = altitude(dy, &yc) - target_km;
         let upd = !done;

@@ -9,6 +9,7 @@ use super::case::GaussMarkov;
 use crate::rng::{CaseRng, STREAM_DENSITY_GM};
 use aerocap_kernels::F64v;
 
+#[derive(Clone)]
 pub(crate) struct GmLane {
     spec: GaussMarkov,
     delta: f64,

@@ -48,6 +48,8 @@ pub(crate) struct Slot {
     pub density_step: Option<crate::engine::DensityStep>,
     pub case: usize,
     pub steps: u64,
+    /// Guidance passes run (the adaptive truth's pass clock: the next at `passes` periods).
+    pub passes: u64,
     pub trajectory: Option<Trajectory>,
     pub guidance: Option<Box<dyn LaneGuidance>>,
     pub predictions: u64,

@@ -45,6 +45,10 @@ pub(crate) struct Lanes {
     pub act: BankState,
     pub bank_cmd: F64v,
     pub via: F64v,
+    /// Adaptive truth: the step the error control proposes next, s, and the samples that
+    /// bound it near a peak.
+    pub h_next: F64v,
+    pub samples: super::adaptive::Samples,
 }
 
 impl Lanes {
@@ -81,6 +85,8 @@ impl Lanes {
             },
             bank_cmd: F64v::ZERO,
             via: F64v::ZERO,
+            h_next: F64v::splat(cfg.step_s),
+            samples: super::adaptive::Samples::empty(),
         }
     }
 
@@ -121,6 +127,7 @@ impl Lanes {
         set(&mut self.peak_g, lane, 0.0);
         set(&mut self.peak_heat, lane, 0.0);
         set(&mut self.peak_q, lane, 0.0);
+        self.samples.clear(lane);
     }
 
     /// Command a new bank. The ideal actuator flies it from now on; a limited one slews.

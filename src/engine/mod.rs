@@ -9,6 +9,7 @@
 //! bit-identical alone, in any slot, in any batch and with any thread count. A single
 //! trajectory is a batch of one: there is no second engine.
 
+mod adaptive;
 mod batch;
 mod case;
 mod chunk;
@@ -27,7 +28,7 @@ mod summary;
 pub use batch::{run_batch, run_batch_observed, run_batch_with_stats, BatchStats};
 pub use case::{BankProgram, CaseSpec, DensityStep, GaussMarkov, NavigationErrors};
 pub use chunk::GROUPS_PER_CHUNK;
-pub use config::{Coast, RunConfig, TargetPlane, G0_M_S2};
+pub use config::{AdaptiveTruth, Coast, RunConfig, TargetPlane, TruthIntegrator, G0_M_S2};
 pub use diagnostics::{CaseDiagnostics, FailureSignature};
 pub use limit::{measure_step_cost, stepping_alone_cases_per_s, PredictorKernel, StepCost};
 pub use record::{RowSink, SinkError, SinkHandle, Trajectory, TrajectoryRow, STREAM_ROWS};

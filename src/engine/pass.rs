@@ -2,9 +2,10 @@
 //! choose their bank; all their prediction requests are served together, densely packed in
 //! SIMD vectors whatever group they come from; then lateral control and the command.
 
-use super::config::RunConfig;
+use super::adaptive::next_pass_s;
+use super::config::{RunConfig, TruthIntegrator};
 use super::diagnostics::PassTruth;
-use super::group::{Group, GroupCounters, Slot};
+use super::group::{Group, GroupCounters};
 use super::lanes::get;
 use crate::guidance::law::{GuidanceLaw, Nav, Request};
 use crate::guidance::predictor::{
@@ -41,10 +42,16 @@ fn fill_model_density<A: DensityModel>(
     }
 }
 
-/// The lane has guidance and is at one of its passes.
-fn at_pass(s: &Option<Slot>, every: u64) -> bool {
-    s.as_ref()
-        .is_some_and(|s| s.guidance.is_some() && s.steps % every == 0)
+/// The lane has guidance and is at one of its passes: every `every` fixed steps, or (the
+/// adaptive truth, whose steps end on the passes) at the pass time it has reached.
+fn at_pass(cfg: &RunConfig, g: &Group, lane: usize, every: u64) -> bool {
+    g.slots[lane].as_ref().is_some_and(|s| {
+        s.guidance.is_some()
+            && match cfg.integrator {
+                TruthIntegrator::Rk4 => s.steps % every == 0,
+                TruthIntegrator::Adaptive(_) => get(g.lanes.t, lane) >= next_pass_s(cfg, s),
+            }
+    })
 }
 
 /// Each lane's navigation at a pass, by group (with its actuator rate), and the law's first
@@ -66,11 +73,11 @@ pub(crate) fn guidance_pass<A: DensityModel>(
     // alignment): nothing to build.
     if !groups
         .iter()
-        .any(|g| g.slots.iter().any(|s| at_pass(s, every)))
+        .any(|g| (0..LANES).any(|lane| at_pass(cfg, g, lane, every)))
     {
         return;
     }
-    let (navs, mut queue) = begin(dy, groups, every);
+    let (navs, mut queue) = begin(dy, cfg, groups, every);
     if navs.iter().all(|r| r.iter().all(Option::is_none)) {
         return;
     }
@@ -110,11 +117,16 @@ pub(crate) fn guidance_pass<A: DensityModel>(
 }
 
 /// Navigation and `begin` for every lane at a pass.
-fn begin<A: DensityModel>(dy: &Dynamics<'_, A>, groups: &mut [Group], every: u64) -> (Navs, Queue) {
+fn begin<A: DensityModel>(
+    dy: &Dynamics<'_, A>,
+    cfg: &RunConfig,
+    groups: &mut [Group],
+    every: u64,
+) -> (Navs, Queue) {
     let mut navs: Navs = Vec::with_capacity(groups.len());
     let mut queue: Queue = VecDeque::new();
     for (gi, g) in groups.iter_mut().enumerate() {
-        let at_pass: [bool; LANES] = std::array::from_fn(|i| at_pass(&g.slots[i], every));
+        let at_pass: [bool; LANES] = std::array::from_fn(|i| at_pass(cfg, g, i, every));
         let mut row: [Option<(Nav, f64)>; LANES] = [None; LANES];
         if at_pass.iter().any(|&a| a) {
             // Sensed aerodynamic acceleration of the truth (what an accelerometer measures).
@@ -133,6 +145,7 @@ fn begin<A: DensityModel>(dy: &Dynamics<'_, A>, groups: &mut [Group], every: u64
             for (lane, entry) in row.iter().enumerate() {
                 let Some((nav, rate)) = entry else { continue };
                 let s = g.slots[lane].as_mut().expect("lane at a pass has a slot");
+                s.passes += 1;
                 let guidance = s.guidance.as_mut().expect("lane at a pass has guidance");
                 if let Request::Predict(r) = guidance.begin(nav) {
                     queue.push_back(((gi, lane), job(nav, *rate, r)));

@@ -413,6 +413,16 @@ pub enum CoastKind {
     TwoBody,
 }
 
+/// How the truth is integrated (`sim.integrator`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorKind {
+    /// Fixed-step classical RK4 at `sim.step_s` (thesis section 3.4.3).
+    Rk4,
+    /// Dormand-Prince 5(4), each lane on its own error-controlled step sequence.
+    Adaptive,
+}
+
 impl From<CoastKind> for aerocap_kernels::coast::Coast {
     fn from(k: CoastKind) -> Self {
         match k {
@@ -437,6 +447,11 @@ pub struct Sim {
     pub max_time_s: f64,
     pub stop_at_exit: bool,
     pub coast: CoastKind,
+    pub integrator: IntegratorKind,
+    /// Adaptive truth: velocity error allowed per step, km/s (position: 1000 s times it, km).
+    pub adaptive_tolerance_km_s: f64,
+    /// Adaptive truth: longest step, s.
+    pub adaptive_max_step_s: f64,
     pub lanes_per_group: u32,
     pub threads: u32,
 }

@@ -2,7 +2,7 @@
 //! embedded default or the planet file: a key that cannot take effect, or an implausible
 //! value, is an error when the user wrote it and nothing when a default did.
 
-use super::{AtmosphereKind, EntryFrame, Scenario, ScenarioError};
+use super::{AtmosphereKind, EntryFrame, IntegratorKind, Scenario, ScenarioError};
 use std::collections::BTreeSet;
 
 /// The shallowest entry angle a user may write, deg: below 1 deg the vehicle grazes the
@@ -91,6 +91,20 @@ impl UserKeys {
                     "has no effect with entry.frame = \"{frame}\", which flies {flown}; set {flown}, or the entry.frame that reads {other}"
                 ),
             });
+        }
+        if s.sim.integrator == IntegratorKind::Rk4 {
+            let adaptive = [
+                ("sim.adaptive_tolerance_km_s", s.sim.adaptive_tolerance_km_s),
+                ("sim.adaptive_max_step_s", s.sim.adaptive_max_step_s),
+            ];
+            for (key, value) in adaptive {
+                if self.has(key) && Some(value) != layer_value(key) {
+                    return Err(ScenarioError::Type {
+                        field: key.to_string(),
+                        message: "has no effect with sim.integrator = \"rk4\" (fixed steps of sim.step_s); set sim.integrator = \"adaptive\" to fly it".into(),
+                    });
+                }
+            }
         }
         let fpa = s.entry.flight_path_angle_deg;
         let entry = s.atmosphere.enabled && self.has("entry.flight_path_angle_deg");

@@ -86,6 +86,8 @@ const SIM: &[Rule] = &[
     Rule::closed("lanes_per_group", 0.0, aerocap_kernels::LANES as f64, "")
         .because("0 = all; at most the SIMD width of this build"),
     Rule::closed("threads", 0.0, 1024.0, "").because("0 = all cores"),
+    open_closed("adaptive_tolerance_km_s", 0.0, 1e-3, "km/s"),
+    open_closed("adaptive_max_step_s", 0.0, 1e4, "s"),
 ];
 
 const DISPERSIONS: &[Rule] = &[

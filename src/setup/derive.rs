@@ -227,10 +227,12 @@ pub(crate) fn law(
         Some(d) => d,
         None => {
             // The derivation's flights see every pass to its exit, whatever the flight's own
-            // cut (`sim.max_time_s`, `sim.stop_at_exit`): the constants describe the law.
+            // cut (`sim.max_time_s`, `sim.stop_at_exit`) and integrator: the constants
+            // describe the law, the same for either truth integrator.
             let flights = RunConfig {
                 max_time_s: cfg.max_time_s.max(DERIVATION_MAX_TIME_S),
                 stop_at_exit: true,
+                integrator: crate::engine::TruthIntegrator::Rk4,
                 ..cfg.clone()
             };
             let d = derive_all(entry, s, &flights, table)?;

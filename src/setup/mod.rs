@@ -21,8 +21,8 @@ pub use load::{
     validate,
 };
 
-use crate::engine::{RunConfig, TargetPlane};
-use crate::scenario::{AtmosphereKind, HeatingKind, Scenario, TargetPlaneKind};
+use crate::engine::{AdaptiveTruth, RunConfig, TargetPlane, TruthIntegrator};
+use crate::scenario::{AtmosphereKind, HeatingKind, IntegratorKind, Scenario, TargetPlaneKind};
 use aerocap_kernels::{
     AtmosphereModel, BankLimits, HeatingModel, Planet, TabulatedAtmosphere, WindTable,
 };
@@ -129,6 +129,7 @@ pub(crate) fn open_loop_config(s: &Scenario) -> Result<RunConfig, SetupError> {
             },
         },
         step_s: s.sim.step_s,
+        integrator: truth_integrator(&s.sim),
         max_time_s: s.sim.max_time_s,
         stop_at_exit: s.sim.stop_at_exit,
         lanes_per_group: match s.sim.lanes_per_group as usize {
@@ -147,4 +148,28 @@ pub(crate) fn open_loop_config(s: &Scenario) -> Result<RunConfig, SetupError> {
     };
     cfg.predictor_coast_steps = coast::predictor_steps(s, &cfg);
     Ok(cfg)
+}
+
+/// Position error allowed per adaptive truth step per unit of its velocity error, s (the
+/// predictor's convention, `guidance::predictor::table`: a velocity error grows into this
+/// much position error over 1000 s).
+const TRUTH_POSITION_PER_VELOCITY_TOLERANCE_S: f64 = 1000.0;
+/// Heat load error allowed per adaptive truth step per unit of its velocity error,
+/// J/cm^2 per km/s: at 1e-8 km/s, 1e-3 J/cm^2 a step, so that the few hundred steps of a
+/// pass keep the heat load within 1e-4 of the smallest loads flown (about 1 kJ/cm^2).
+const TRUTH_HEAT_LOAD_PER_VELOCITY_TOLERANCE_J_CM2_S_KM: f64 = 1e5;
+
+fn truth_integrator(sim: &crate::scenario::Sim) -> TruthIntegrator {
+    match sim.integrator {
+        IntegratorKind::Rk4 => TruthIntegrator::Rk4,
+        IntegratorKind::Adaptive => TruthIntegrator::Adaptive(AdaptiveTruth {
+            tolerance: aerocap_kernels::rk45::Tolerance {
+                position_km: sim.adaptive_tolerance_km_s * TRUTH_POSITION_PER_VELOCITY_TOLERANCE_S,
+                velocity_km_s: sim.adaptive_tolerance_km_s,
+            },
+            heat_load_tolerance_j_cm2: sim.adaptive_tolerance_km_s
+                * TRUTH_HEAT_LOAD_PER_VELOCITY_TOLERANCE_J_CM2_S_KM,
+            max_step_s: sim.adaptive_max_step_s,
+        }),
+    }
 }
