@@ -39,6 +39,8 @@ mod sampling;
 mod sensitivity;
 #[path = "suite/validation_acceptance.rs"]
 mod validation_acceptance;
+#[path = "suite/validation_adaptive.rs"]
+mod validation_adaptive;
 #[path = "suite/validation_arrival.rs"]
 mod validation_arrival;
 #[path = "suite/validation_budget.rs"]

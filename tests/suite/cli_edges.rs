@@ -347,6 +347,12 @@ fn cli_inputs_that_cannot_take_effect_or_look_wrong_are_refused() {
         e.contains("entry.relative_speed_km_s: has no effect with entry.frame = \"thesis\""),
         "{e}"
     );
+    // Issue 26: the adaptive truth's tolerance under the fixed-step integrator.
+    let e = err(&["simulate", "--set", "sim.adaptive_tolerance_km_s=1e-7"]);
+    assert!(
+        e.contains("sim.adaptive_tolerance_km_s: has no effect with sim.integrator = \"rk4\""),
+        "{e}"
+    );
     for cmd in [
         &["simulate"][..],
         &[

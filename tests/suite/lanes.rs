@@ -80,7 +80,18 @@ fn with(cfg: &RunConfig, threads: usize, lanes: usize) -> RunConfig {
 
 #[test]
 fn validation_lane_invariance_1000_open_loop_cases() {
-    let base = scenario(&[]);
+    lane_invariance_open_loop(&[]);
+}
+
+#[test]
+fn invariance_adaptive_truth_1000_open_loop_cases() {
+    // Each lane on its own step sequence (rejected steps retried while its neighbours wait
+    // masked): still the same bits whatever shares the vector.
+    lane_invariance_open_loop(&["sim.integrator=adaptive"]);
+}
+
+fn lane_invariance_open_loop(sets: &[&str]) {
+    let base = scenario(sets);
     let cfg = config(&base);
     let cases = varied_cases(&base, &cfg, 1000);
     let reference: Vec<Vec<u64>> = run_batch(&with(&cfg, 2, 4), &cases)
@@ -198,7 +209,20 @@ fn invariance_fnpag_bits_whatever_threads_lanes_and_order() {
     // must not depend on what shares a vector: a 12 x 8 grid (speed 5.5-6.5 km/s, FPA -17
     // to -10.5 deg, 15 deg/s actuator) flown with 2 threads x 8 lanes, 1 thread x 1 lane,
     // 3 lanes per group and shuffled gives the same bits.
-    let base = scenario(&["guidance.mode=fnpag", "vehicle.max_bank_rate_deg_s=15"]);
+    fnpag_invariance(&[]);
+}
+
+#[test]
+fn invariance_adaptive_truth_fnpag_bits_whatever_threads_lanes_and_order() {
+    // The adaptive truth closed loop: a chunk step takes each lane to its next pass in as
+    // many of its own steps as it needs; the same grid, the same four layouts.
+    fnpag_invariance(&["sim.integrator=adaptive"]);
+}
+
+fn fnpag_invariance(sets: &[&str]) {
+    let mut all = vec!["guidance.mode=fnpag", "vehicle.max_bank_rate_deg_s=15"];
+    all.extend_from_slice(sets);
+    let base = scenario(&all);
     let cfg = config(&base);
     let cases: Vec<CaseSpec> = (0..96)
         .map(|i| {

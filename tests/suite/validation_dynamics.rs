@@ -63,6 +63,10 @@ impl Vinh<'_> {
 /// Engine (at `engine_step_s`) and Vinh (at 0.05 s) after a 600 s pass: relative differences
 /// in radius and relative speed, and angle differences (deg) in latitude, longitude, heading.
 fn cross_check(engine_step_s: f64) -> (f64, f64, [f64; 3]) {
+    cross_check_with(engine_step_s, "rk4")
+}
+
+fn cross_check_with(engine_step_s: f64, integrator: &str) -> (f64, f64, [f64; 3]) {
     // An inclined, rotating, oblate pass: latitude and heading non-zero so that every
     // Coriolis, centrifugal and J2 term is exercised; 600 s from the interface with the
     // atmosphere on (the density is negligible after ~6 min). The interface is raised to
@@ -76,6 +80,7 @@ fn cross_check(engine_step_s: f64) -> (f64, f64, [f64; 3]) {
         "sim.stop_at_exit=false",
         "sim.max_time_s=600",
         &format!("sim.step_s={engine_step_s}"),
+        &format!("sim.integrator={integrator}"),
     ]);
     let cfg = config(&s);
     let out = run(&s, false).summary;
@@ -124,6 +129,20 @@ fn cross_check(engine_step_s: f64) -> (f64, f64, [f64; 3]) {
 fn validation_cross_formulation_vinh_600s_pass() {
     // The engine at the thesis's 0.5 s step against the fine-step spherical reference.
     let (r_rel, v_rel, ang) = cross_check(0.5);
+    assert!(r_rel < 1e-6, "radius differs by {r_rel:e}");
+    assert!(v_rel < 1e-6, "speed differs by {v_rel:e}");
+    assert!(
+        ang.iter().all(|a| a.abs() < 1e-4),
+        "lat/lon/heading differ by {ang:?} deg"
+    );
+}
+
+#[test]
+fn validation_cross_formulation_vinh_600s_pass_adaptive_truth() {
+    // The adaptive truth (Dormand-Prince 5(4) at its default tolerance, its steps landing on
+    // the 600 s end) against the same fine-step spherical reference, to the fixed step's
+    // bounds.
+    let (r_rel, v_rel, ang) = cross_check_with(0.5, "adaptive");
     assert!(r_rel < 1e-6, "radius differs by {r_rel:e}");
     assert!(v_rel < 1e-6, "speed differs by {v_rel:e}");
     assert!(
