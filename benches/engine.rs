@@ -1,11 +1,12 @@
-//! Throughput benches (criterion). Figures: derivative evaluations and RK4 steps per second
+//! Throughput benches (criterion). Figures: derivative evaluations, RK4 steps and adaptive
+//! truth (Dormand-Prince) attempts per second
 //! (4 lanes per call), and open-loop entry-to-exit trajectories per second for a batch at
 //! 4 and at 1 active lanes per group; PredGuid: one prediction, one targeting cycle (4 lanes),
 //! and a 1,000-case closed-loop batch; closed-loop trajectories per second per law (PredGuid,
 //! FNPAG) at 4 and 1 lanes per group with a 15 deg/s actuator. Run: `cargo bench --bench engine`.
 
 use aerocap::engine::{run_batch, RunConfig};
-use aerocap::kernels::{rk4, Dynamics, F64v, LaneParams, State, V3};
+use aerocap::kernels::{rk4, rk45, Dynamics, F64v, LaneParams, State, V3};
 use aerocap::scenario::Scenario;
 use aerocap::simulate::spread_cases;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
@@ -55,6 +56,12 @@ fn kernels(c: &mut Criterion) {
     });
     g.bench_function(format!("rk4_step_x{lanes}"), |b| {
         b.iter(|| rk4::step(&dy, black_box(&y), black_box(&p), F64v::splat(0.5)))
+    });
+    // One attempt of the adaptive truth (sim.integrator = "adaptive"): seven evaluations.
+    g.bench_function(format!("rk45_truth_step_x{lanes}"), |b| {
+        b.iter(|| {
+            rk45::step_with_diagnostics(&dy, black_box(&y), black_box(&p), F64v::splat(1.0)).y
+        })
     });
     g.finish();
 }

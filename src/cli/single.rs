@@ -108,6 +108,7 @@ pub fn throughput(
             "predictor_lane_steps_per_case": st.predictor_lane_steps as f64 / st.cases as f64,
             "lanes": aerocap::kernels::LANES,
             "truth_lane_steps_per_case": st.lane_steps as f64 / st.cases as f64,
+            "truth_kernel": cost.truth_kernel,
             "truth_ns_per_lane_step": cost.truth_ns_per_lane_step,
             "predictor_kernel": cost.predictor_kernel.as_str(),
             "predictor_ns_per_lane_step": cost.predictor_ns_per_lane_step,
@@ -158,8 +159,9 @@ fn limit_line(
         ),
     };
     format!(
-        "limit: stepping alone (truth rk4 {:.1} ns{predictor} per lane-step, timed here on one thread) \
+        "limit: stepping alone (truth {} {:.1} ns{predictor} per lane-step, timed here on one thread) \
          would fly {:.1} cases/s on {} threads; measured {:.1} = {:.1} % of it",
+        cost.truth_kernel,
         cost.truth_ns_per_lane_step,
         limit,
         st.threads,

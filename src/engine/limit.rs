@@ -1,11 +1,11 @@
 //! The stepping-alone limit of a batch (issue 26): the cost of one lane-step of the truth's
-//! RK4 kernel and of the predictor's kernel (RK4 for fixed or tiered predictions, the
+//! kernel (RK4, or the adaptive truth's Dormand-Prince attempt) and of the predictor's kernel (RK4 for fixed or tiered predictions, the
 //! Dormand-Prince 5(4) pair for adaptive ones), timed on full SIMD groups in one thread, and
 //! the rate a batch would reach if each of its lane-steps cost only that: the rest of a step
 //! (guidance passes, serving, events, coasts, refills) is what separates the two.
 
 use super::batch::BatchStats;
-use super::config::RunConfig;
+use super::config::{RunConfig, TruthIntegrator};
 use aerocap_kernels::{rk4, rk45, Dynamics, F64v, HeatingModel, LaneParams, State, LANES, V3};
 use std::hint::black_box;
 use std::time::Instant;
@@ -34,7 +34,11 @@ impl PredictorKernel {
 /// Measured cost of one lane-step (one case advanced one step), ns.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepCost {
+    /// An accepted step of the truth's integrator (`sim.integrator`: RK4, or one
+    /// Dormand-Prince attempt with its end diagnostics).
     pub truth_ns_per_lane_step: f64,
+    /// Its kernel's name (`TruthIntegrator::kernel_name`).
+    pub truth_kernel: &'static str,
     /// 0 when there is no predictor.
     pub predictor_ns_per_lane_step: f64,
     pub predictor_kernel: PredictorKernel,
@@ -56,9 +60,14 @@ pub fn measure_step_cost(cfg: &RunConfig) -> StepCost {
         heating: cfg.heating,
         winds: cfg.winds.as_ref(),
     };
-    let truth_ns = fastest_ns(|| {
-        black_box(rk4::step(&truth, black_box(&y), &p, h));
-    });
+    let truth_ns = match cfg.integrator {
+        TruthIntegrator::Rk4 => fastest_ns(|| {
+            black_box(rk4::step(&truth, black_box(&y), &p, h));
+        }),
+        TruthIntegrator::Adaptive(_) => fastest_ns(|| {
+            black_box(rk45::step_with_diagnostics(&truth, black_box(&y), &p, h).y);
+        }),
+    };
     // The predictor flies still air (docs/physics.md, winds) and no heating, as it does in
     // guidance::predictor::serve.
     let predictor = Dynamics {
@@ -92,6 +101,7 @@ pub fn measure_step_cost(cfg: &RunConfig) -> StepCost {
     };
     StepCost {
         truth_ns_per_lane_step: truth_ns / LANES as f64,
+        truth_kernel: cfg.integrator.kernel_name(),
         predictor_ns_per_lane_step: predictor_ns / LANES as f64,
         predictor_kernel: kernel,
     }
