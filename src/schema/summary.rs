@@ -57,12 +57,12 @@ pub const SUMMARY: &[Field<Summary>] = &[
     diag!(density_factor_error_exit, "-", "estimated density factor / truth - 1 at the last command pass before exit"),
     diag!(lift_to_drag_error_exit, "-", "estimated L/D / truth - 1 at the last command pass before exit"),
     diag!(last_predicted_apoapsis_km, "km", "the law's last predicted apoapsis altitude (compare apoapsis_altitude_km; null: no prediction)"),
-    diag!(density_perturbation_mean, "-", "mean over the integration steps of the Gauss-Markov density perturbation flown (truth factor 1 + this on density_bias; null: none)"),
+    diag!(density_perturbation_mean, "-", "mean over the integration steps (the adaptive truth: weighted by their durations) of the Gauss-Markov density perturbation flown (truth factor 1 + this on density_bias; null: none)"),
     diag!(density_perturbation_at_peak_q, "-", "the Gauss-Markov density perturbation at the step of peak dynamic pressure (null: none)"),
     Field::string("status", "exited, crashed, time_limit, failed", |s: &Summary| s.status.as_str().to_string()),
     Field::string("failure_reason", "why a lane failed (empty otherwise)", |s: &Summary| s.failure_reason.clone().unwrap_or_default()),
     val!(final_time_s, "s", "where integration ended"),
-    Field::u64("steps", "-", "integration steps", |s: &Summary| s.steps),
+    Field::u64("steps", "-", "integration steps of the truth (accepted ones, adaptive truth)", |s: &Summary| s.steps),
 ];
 
 /// Which optional summary columns are null, and when (`docs/datasets.md` "Null rules"; the
