@@ -115,7 +115,8 @@ impl Group {
         // the control wanted before the cut.
         let grown = (cut & ok).select(self.lanes.h_next.max(next), next);
         self.lanes.h_next = active.select(grown, self.lanes.h_next);
-        self.lanes.accumulate(active, &d0);
+        // Peaks from the start of accepted steps only (a rejected one restarts from there).
+        self.lanes.accumulate(accepted, &d0);
         dead_reckoning(dy, &self.lanes, &mut self.slots, accepted, h);
         self.perturbation_step(accepted, &d0, h);
         let located = self.locate_events(ctx, accepted, h, t1, y1, &d0, counters, |tau| {
