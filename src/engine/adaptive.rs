@@ -13,8 +13,7 @@
 
 use super::case::CaseSpec;
 use super::chunk::{dead_reckoning, StepCtx};
-use super::config::G0_M_S2;
-use super::config::{AdaptiveTruth, RunConfig};
+use super::config::{AdaptiveTruth, RunConfig, G0_M_S2};
 use super::gauss_markov::GmLane;
 use super::group::{Group, GroupCounters, Slot};
 use super::lanes::{get, lanes_of, mask_of, set};
@@ -80,9 +79,13 @@ impl Group {
     ) {
         let cfg = ctx.cfg;
         let dy = &ctx.dy;
-        let (h, t1, cut) = self.step_sizes(ctx, cases, a, active);
-        let saved: [Option<GmLane>; LANES] =
-            std::array::from_fn(|i| self.slots[i].as_ref().and_then(|s| s.gm.clone()));
+        let bound = self.bound_to_atmosphere(ctx);
+        let (h, t1, cut) = self.step_sizes(ctx, cases, a, active, bound);
+        let stepping = active.to_bitmask();
+        let saved: [Option<GmLane>; LANES] = std::array::from_fn(|i| {
+            let s = self.slots[i].as_ref().filter(|_| stepping & (1 << i) != 0);
+            s.and_then(|s| s.gm.clone())
+        });
         self.advance_density(ctx, h, active);
         let act1 = self.slew_actuator(cfg, active, h);
         let (y0, p) = (self.lanes.y, self.lanes.p);
@@ -100,7 +103,6 @@ impl Group {
         let eq = e.heat_load_j_cm2.abs()
             * F64v::splat(a.tolerance.velocity_km_s / a.heat_load_tolerance_j_cm2);
         // A lane bound to the atmosphere controls its heat load only (at most fixed steps).
-        let bound = self.bound_to_atmosphere(ctx);
         let (er_c, ev_c) = (bound.select(F64v::ZERO, er), bound.select(F64v::ZERO, ev));
         let (ok, next) = rk45::control(h, er_c, ev_c.max(eq), a.tolerance);
         // A non-finite error is accepted: the commit then fails the lane.
@@ -124,7 +126,7 @@ impl Group {
         });
         let events = self.commit(ctx, accepted, h, act1, located);
         let g1 = aero::g_load(d1.drag_accel_m_s2, p.lift_to_drag, G0_M_S2);
-        let pushed = events.commit & !events.located();
+        let pushed = events.commit & !events.located;
         let lanes = &mut self.lanes;
         lanes
             .samples
@@ -166,18 +168,18 @@ impl Group {
     }
 
     /// Each lane's step, its end time (exactly on the boundary it was cut to) and the cut
-    /// lanes.
+    /// lanes; `bound`: the lanes bound to the atmosphere.
     fn step_sizes(
         &self,
         ctx: &StepCtx,
         cases: &[CaseSpec],
         a: AdaptiveTruth,
         active: F64v,
+        bound: F64v,
     ) -> (F64v, F64v, F64v) {
         let cfg = ctx.cfg;
         let lanes = &self.lanes;
         let mut h = lanes.h_next.min(F64v::splat(a.max_step_s));
-        let bound = self.bound_to_atmosphere(ctx);
         h = bound.select(h.min(F64v::splat(cfg.step_s)), h);
         if !cfg.actuator.is_ideal() {
             let m = moving(lanes.act, lanes.bank_cmd);
@@ -194,7 +196,7 @@ impl Group {
                 })
         }));
         h = h.min(gm_path / speed.max(F64v::splat(1e-9)));
-        let bound = F64v::new(std::array::from_fn(|i| {
+        let t_end = F64v::new(std::array::from_fn(|i| {
             let t = get(lanes.t, i);
             self.slots[i].as_ref().map_or(cfg.max_time_s, |s| {
                 let step = s.density_step.map_or(f64::INFINITY, |d| {
@@ -212,10 +214,10 @@ impl Group {
                     .min(pass)
             })
         }));
-        let to_bound = bound - lanes.t;
-        let cut = active & to_bound.simd_le(h);
-        let h = cut.select(to_bound, h);
-        let t1 = cut.select(bound, lanes.t + h);
+        let to_end = t_end - lanes.t;
+        let cut = active & to_end.simd_le(h);
+        let h = cut.select(to_end, h);
+        let t1 = cut.select(t_end, lanes.t + h);
         (h, t1, cut)
     }
 }

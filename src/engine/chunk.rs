@@ -4,8 +4,7 @@
 //! prediction requests fly densely packed in the shared predictor ([`super::pass`]).
 
 use super::case::{BankProgram, CaseSpec};
-use super::config::RunConfig;
-use super::config::TruthIntegrator;
+use super::config::{RunConfig, TruthIntegrator};
 use super::diagnostics::{CaseDiagnostics, GuidanceDiagnostics, PerturbationDiagnostics};
 use super::events;
 use super::gauss_markov::{decay, normal_pairs, GmLane};
@@ -49,7 +48,7 @@ impl Group {
         }
     }
 
-    pub(super) fn active_flags(&self) -> [bool; LANES] {
+    fn active_flags(&self) -> [bool; LANES] {
         std::array::from_fn(|i| self.slots[i].is_some())
     }
 
@@ -72,9 +71,6 @@ impl Group {
             .as_ref()
             .map_or_else(|| c.bank.bank_at_rad(0.0), |g| g.initial_bank_rad());
         self.lanes.load(cfg, lane, c, bank);
-        if let TruthIntegrator::Adaptive(a) = cfg.integrator {
-            set(&mut self.lanes.h_next, lane, cfg.step_s.min(a.max_step_s));
-        }
         let gm = c.density_gm.map(|spec| GmLane::new(spec, c.density_scale));
         let diag = guidance.is_some().then(GuidanceDiagnostics::new);
         let perturbation = gm.is_some().then(PerturbationDiagnostics::default);
@@ -514,14 +510,8 @@ pub(super) struct Events {
     crash: F64v,
     exit: F64v,
     /// Lanes whose step's end a crash or exit moved.
-    located: F64v,
+    pub(super) located: F64v,
     h: F64v,
-}
-
-impl Events {
-    pub(super) fn located(&self) -> F64v {
-        self.located
-    }
 }
 
 /// Fly every case of `cases` to its end; results in input order.

@@ -1,7 +1,7 @@
 //! SoA storage of one lane group (four SIMD lanes) and the per-lane helpers.
 
 use super::case::CaseSpec;
-use super::config::{RunConfig, G0_M_S2};
+use super::config::{RunConfig, TruthIntegrator, G0_M_S2};
 use super::record::LaneSample;
 use crate::guidance::law::{Nav, Telemetry, Via};
 use aerocap_kernels::{
@@ -128,6 +128,9 @@ impl Lanes {
         set(&mut self.peak_heat, lane, 0.0);
         set(&mut self.peak_q, lane, 0.0);
         self.samples.clear(lane);
+        if let TruthIntegrator::Adaptive(a) = cfg.integrator {
+            set(&mut self.h_next, lane, cfg.step_s.min(a.max_step_s));
+        }
     }
 
     /// Command a new bank. The ideal actuator flies it from now on; a limited one slews.

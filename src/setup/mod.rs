@@ -22,6 +22,7 @@ pub use load::{
 };
 
 use crate::engine::{AdaptiveTruth, RunConfig, TargetPlane, TruthIntegrator};
+use crate::guidance::predictor::POSITION_PER_VELOCITY_TOLERANCE_S;
 use crate::scenario::{AtmosphereKind, HeatingKind, IntegratorKind, Scenario, TargetPlaneKind};
 use aerocap_kernels::{
     AtmosphereModel, BankLimits, HeatingModel, Planet, TabulatedAtmosphere, WindTable,
@@ -150,13 +151,11 @@ pub(crate) fn open_loop_config(s: &Scenario) -> Result<RunConfig, SetupError> {
     Ok(cfg)
 }
 
-/// Position error allowed per adaptive truth step per unit of its velocity error, s (the
-/// predictor's convention, `guidance::predictor::table`: a velocity error grows into this
-/// much position error over 1000 s).
-const TRUTH_POSITION_PER_VELOCITY_TOLERANCE_S: f64 = 1000.0;
 /// Heat load error allowed per adaptive truth step per unit of its velocity error,
-/// J/cm^2 per km/s: at 1e-8 km/s, 1e-3 J/cm^2 a step, so that the few hundred steps of a
-/// pass keep the heat load within 1e-4 of the smallest loads flown (about 1 kJ/cm^2).
+/// J/cm^2 per km/s: at the default 1e-9 km/s, 1e-4 J/cm^2 a step, so that the few hundred
+/// steps of a pass keep the heat load well within 1e-4 of the smallest loads flown (about
+/// 1 kJ/cm^2). The position error follows the predictor's convention
+/// (`POSITION_PER_VELOCITY_TOLERANCE_S`).
 const TRUTH_HEAT_LOAD_PER_VELOCITY_TOLERANCE_J_CM2_S_KM: f64 = 1e5;
 
 fn truth_integrator(sim: &crate::scenario::Sim) -> TruthIntegrator {
@@ -164,7 +163,7 @@ fn truth_integrator(sim: &crate::scenario::Sim) -> TruthIntegrator {
         IntegratorKind::Rk4 => TruthIntegrator::Rk4,
         IntegratorKind::Adaptive => TruthIntegrator::Adaptive(AdaptiveTruth {
             tolerance: aerocap_kernels::rk45::Tolerance {
-                position_km: sim.adaptive_tolerance_km_s * TRUTH_POSITION_PER_VELOCITY_TOLERANCE_S,
+                position_km: sim.adaptive_tolerance_km_s * POSITION_PER_VELOCITY_TOLERANCE_S,
                 velocity_km_s: sim.adaptive_tolerance_km_s,
             },
             heat_load_tolerance_j_cm2: sim.adaptive_tolerance_km_s
