@@ -114,6 +114,60 @@ fn validation_table_exponential_is_exact() {
 }
 
 #[test]
+fn validation_table_kernel_matches_log_linear_interpolation() {
+    // The vector kernel (arithmetic segments of evenly spaced rows, fast exponential) against
+    // the log-linear interpolation written out with a binary search and libm's exp, at every
+    // row, one ulp either side, between rows, beyond both ends: within 1e-14 relative (the
+    // fast exp's 2 ulp and the slope form's rounding); 0 above the interface, NaN for NaN,
+    // and each lane its own (the scalar call gives the same bits). Uneven rows take the
+    // binary search in the kernel too.
+    let even: Vec<f64> = (0..=54).map(|i| i as f64 * 20.0 - 40.0).collect();
+    let uneven: Vec<f64> = (0..=54)
+        .map(|i| (i as f64).powf(1.3) * 9.0 - 40.0)
+        .collect();
+    for alt in [even, uneven] {
+        let rho: Vec<f64> = alt
+            .iter()
+            .map(|h| 0.4 * (-(h + 40.0) / 47.3).exp() * (1.0 + 0.1 * (h / 90.0).sin()))
+            .collect();
+        let top = alt[alt.len() - 1];
+        let t =
+            TabulatedAtmosphere::try_new(alt.clone(), rho.clone(), None, None, top + 40.0).unwrap();
+        let reference = |h: f64| {
+            let n = alt.len();
+            let i = alt.partition_point(|&a| a <= h).clamp(1, n - 1) - 1;
+            let w = (h - alt[i]) / (alt[i + 1] - alt[i]);
+            (rho[i].ln() + w * (rho[i + 1].ln() - rho[i].ln())).exp()
+        };
+        let mut hs: Vec<f64> = vec![-75.0, top + 39.9];
+        for &a in &alt {
+            hs.extend([a, a.next_up(), a.next_down(), a + 7.3]);
+        }
+        for h in hs {
+            let got = t.density_at(h);
+            assert!(
+                rel(got, reference(h)) < 1e-14,
+                "h = {h}: {got} vs {}",
+                reference(h)
+            );
+        }
+        assert_eq!(t.density_at(top + 40.1), 0.0);
+        assert!(t.density_at(f64::NAN).is_nan());
+        let lanes: Vec<f64> = (0..aerocap_kernels::LANES)
+            .map(|i| alt[i] + 3.1 * i as f64)
+            .collect();
+        let v = t.density_at_altitude_kg_m3(F64v::new(lanes.clone().try_into().unwrap()));
+        for (i, h) in lanes.iter().enumerate() {
+            assert_eq!(
+                v.to_array()[i].to_bits(),
+                t.density_at(*h).to_bits(),
+                "lane {i}"
+            );
+        }
+    }
+}
+
+#[test]
 fn validation_table_rejects_bad_rows() {
     let e = TabulatedAtmosphere::try_new(vec![0.0, 0.0], vec![1.0, 0.5], None, None, 131.1)
         .unwrap_err();

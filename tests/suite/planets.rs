@@ -54,7 +54,10 @@ fn validation_venus_atmosphere_is_the_venus_gram_table() {
 /// 28 km/s; again with the predictor's actuator step scaled by V / H; again with the density
 /// factor's filter gain from its Kalman rule (1 without navigation noise: where the factor
 /// changes along the nominal pass, on an envelope's gradient or the oblate altitude, the
-/// estimate follows it without the 10 s lag of the former 0.1).
+/// estimate follows it without the 10 s lag of the former 0.1); again with the tabulated
+/// density as vector arithmetic (changes at rounding level, within 1e-14: Neptune's apoapsis
+/// moved 1.7 m, Uranus's 50 km, inside its FNPAG corrector's 400 km miss tolerance; the
+/// other references' pins held).
 fn reference_case(name: &str, text: &str, pinned: (f64, f64, f64)) {
     let s = parse_with_overrides(Some(text), &[]).unwrap();
     let out = run(&s, false).summary;
@@ -134,7 +137,7 @@ fn regression_uranus_reference_case_captures_with_fnpag() {
     reference_case(
         "Uranus",
         URANUS,
-        (499874.7698266939, 786.8880566215921, 5.9585996618191075),
+        (499825.0604816623, 786.8880934513304, 5.958601985317905),
     );
 }
 
@@ -143,7 +146,7 @@ fn regression_neptune_reference_case_captures_with_fnpag() {
     reference_case(
         "Neptune",
         NEPTUNE,
-        (430074.7721841262, 1343.0238313197347, 7.516389270505594),
+        (430074.7704984889, 1343.0238313197347, 7.516389270505594),
     );
 }
 

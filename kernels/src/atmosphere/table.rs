@@ -2,6 +2,8 @@
 //! altitudes, interpolated log-linearly in density (exact for an exponential layer) and
 //! linearly in the other columns. Below the first row and between the last row and the
 //! interface the end segments are extrapolated; above the interface density is zero.
+//! The density kernel is vector arithmetic after a per-lane gather of the segment: ln rho =
+//! ln rho_i + (h - h_i) x slope_i, then the fast exponential (within 2 ulp of libm's).
 //!
 //! Optional envelope columns (low and high density profiles, e.g. Titan-GRAM's minimum and
 //! maximum models) define the per-case profile dispersion: a weight w in [-1, 1] gives
@@ -22,6 +24,37 @@ pub struct TabulatedAtmosphere {
     /// ln(rho_low / rho_mean), ln(rho_high / rho_mean) per row (envelope columns).
     envelope: Option<(Vec<f64>, Vec<f64>)>,
     interface_altitude_km: f64,
+    /// Per segment [i, i+1]: its first altitude (km), ln density there and the slope of ln
+    /// density (1/km): the density kernel's gather.
+    segments: Vec<[f64; 3]>,
+    /// (first altitude km, rows per km) when the rows are evenly spaced (the shipped tables):
+    /// the kernel finds a lane's segment arithmetically instead of by a binary search.
+    even_rows: Option<(f64, f64)>,
+}
+
+/// Spacing deviation, as a fraction of the mean spacing, below which the rows count as evenly
+/// spaced (a lane near a row may then take the neighbouring segment, whose line meets this
+/// one's at the row: the same density to rounding).
+const EVEN_SPACING_FRACTION: f64 = 1e-9;
+
+/// (first altitude, 1 / mean spacing) of evenly spaced rows (None otherwise).
+fn even_rows(altitude_km: &[f64]) -> Option<(f64, f64)> {
+    let n = altitude_km.len();
+    let mean = (altitude_km[n - 1] - altitude_km[0]) / (n - 1) as f64;
+    let even = altitude_km
+        .windows(2)
+        .all(|w| ((w[1] - w[0]) - mean).abs() <= EVEN_SPACING_FRACTION * mean);
+    even.then(|| (altitude_km[0], 1.0 / mean))
+}
+
+/// (first altitude, ln density, slope of ln density) of every segment.
+fn segments(altitude_km: &[f64], ln_density: &[f64]) -> Vec<[f64; 3]> {
+    (0..altitude_km.len() - 1)
+        .map(|i| {
+            let slope = (ln_density[i + 1] - ln_density[i]) / (altitude_km[i + 1] - altitude_km[i]);
+            [altitude_km[i], ln_density[i], slope]
+        })
+        .collect()
 }
 
 impl TabulatedAtmosphere {
@@ -57,8 +90,10 @@ impl TabulatedAtmosphere {
                 });
             }
         }
-        let ln_density = density_kg_m3.iter().map(|d| d.ln()).collect();
+        let ln_density: Vec<f64> = density_kg_m3.iter().map(|d| d.ln()).collect();
         Ok(Self {
+            segments: segments(&altitude_km, &ln_density),
+            even_rows: even_rows(&altitude_km),
             altitude_km,
             ln_density,
             temperature_k,
@@ -135,11 +170,22 @@ impl TabulatedAtmosphere {
         col[i] + w * (col[i + 1] - col[i])
     }
 
+    /// Density at altitude `h`, kg/m^3 (lane 0 of the vector kernel, same bits).
     pub fn density_at(&self, h: f64) -> f64 {
-        if h > self.interface_altitude_km || h.is_nan() {
-            return if h.is_nan() { f64::NAN } else { 0.0 };
+        self.density_at_altitude_kg_m3(F64v::splat(h)).to_array()[0]
+    }
+
+    /// The segment a lane at `h` interpolates on: arithmetic for evenly spaced rows, a binary
+    /// search otherwise (both clamped to the end segments, which extrapolate; NaN: the first).
+    #[inline(always)]
+    fn kernel_segment(&self, h: f64) -> usize {
+        let last = self.segments.len() - 1;
+        match self.even_rows {
+            Some((a0_km, rows_per_km)) => {
+                ((h - a0_km) * rows_per_km).floor().clamp(0.0, last as f64) as usize
+            }
+            None => self.segment(h),
         }
-        self.lerp(&self.ln_density, h).exp()
     }
 
     pub fn temperature_k(&self, h: f64) -> Option<f64> {
@@ -158,8 +204,18 @@ impl TabulatedAtmosphere {
 impl DensityModel for TabulatedAtmosphere {
     #[inline]
     fn density_at_altitude_kg_m3(&self, h: F64v) -> F64v {
-        // Table look-up is a gather: done lane by lane, each lane independent.
-        F64v::new(h.to_array().map(|hi| self.density_at(hi)))
+        // The segment look-up is a gather, lane by lane (each lane independent); the
+        // interpolation and its exponential are vector arithmetic.
+        let rows = h
+            .to_array()
+            .map(|hi| self.segments[self.kernel_segment(hi)]);
+        let a0 = F64v::new(rows.map(|r| r[0]));
+        let ln0 = F64v::new(rows.map(|r| r[1]));
+        let slope = F64v::new(rows.map(|r| r[2]));
+        let rho = crate::fastmath::exp((h - a0).mul_add(slope, ln0));
+        let above = h.simd_gt(F64v::splat(self.interface_altitude_km));
+        let nan = h.simd_ne(h);
+        nan.select(h, above.select(F64v::ZERO, rho))
     }
     fn interface_altitude_km(&self) -> f64 {
         self.interface_altitude_km
