@@ -257,9 +257,13 @@ pub fn steady_state_gain(q: f64, r: f64) -> f64 {
 /// The predictor's fixed steps from the tuned reference's (`reference`: its `step_s`,
 /// `actuator_step_s`, `thin_step_s`, `thin_density_kg_m3`). RK4's error per step grows with the step times the
 /// rate at which the forces change, and along a pass that rate is how fast the vehicle
-/// crosses density scale heights, V / H; the steps keep the reference's h V / H at the
-/// bottoms of the two full-lift-up pull-ups (never longer than the reference's: its steps are
-/// the validated ones). The thin density, above which drag hardly acts, is where this
+/// crosses density scale heights, V / H; the drag step (`step_s`) keeps the reference's
+/// h V / H at the bottoms of the two full-lift-up pull-ups, shorter for a faster entry and
+/// longer for a slower one (Titan: 4.09 times the thesis's, validated by
+/// `validation_predictor_step_lengthens_for_a_slow_entry`). The actuator's step resolves the
+/// bank's slew, whose time is the vehicle's, and the thin-air step (`thin_step_s`) the
+/// orbit's, where drag hardly acts (at Titan's 4.09 it doubled the predictor's error): both
+/// follow a faster entry down, never longer than the reference's. The thin density, above which drag hardly acts, is where this
 /// vehicle's drag per unit speed, rho V / (2 beta), is the reference's at its thin density.
 /// Each is the reference's value when either nominal entry at full lift up does not exit.
 pub fn predictor_steps(
@@ -293,27 +297,50 @@ pub fn predictor_steps(
         r.facts.entry_relative_speed_km_s,
     );
     let rate = (vf / f.scale_height_km(hf)) / (vr / r.scale_height_km(hr));
-    let scale = (1.0 / rate).min(1.0);
-    let step_why = |name: &str, v: f64| {
+    let rate = if rate.is_finite() && rate > 0.0 {
+        rate
+    } else {
+        1.0
+    };
+    // The drag step keeps h V / H both ways; the actuator's step resolves the bank's slew (a
+    // time of the vehicle's) and the thin-air step the orbit's (drag hardly acts there):
+    // neither longer than the reference's.
+    let scale = 1.0 / rate;
+    let capped = scale.min(1.0);
+    let step_why = |name: &str, v: f64, k: f64, rule: &str| {
         format!(
-            "the reference's {name} {v} s x {scale:.4}: min(1, the reference's V / H over this entry's), V / H = {:.4} x the reference's (entry speed over the density scale height at the bottom of the full-lift-up pull-up, {hf} km against {hr} km)",
+            "the reference's {name} {v} s x {k:.4}: {rule}, V / H = {:.4} x the reference's (entry speed over the density scale height at the bottom of the full-lift-up pull-up, {hf} km against {hr} km)",
             rate
         )
     };
+    let drag_rule = "the reference's V / H over this entry's";
+    let slew_rule =
+        "min(1, the reference's V / H over this entry's): the bank's slew takes the vehicle's time";
+    let thin_rule =
+        "min(1, the reference's V / H over this entry's): in thin air the orbit's time rules";
     let beta = f.scenario.vehicle.ballistic_coefficient_kg_m2
         / r.scenario.vehicle.ballistic_coefficient_kg_m2;
     let thin = reference.thin_density_kg_m3 * beta * vr / vf;
     vec![
-        ("predictor.step_s", reference.step_s * scale, step_why("step_s", reference.step_s)),
+        (
+            "predictor.step_s",
+            reference.step_s * scale,
+            step_why("step_s", reference.step_s, scale, drag_rule),
+        ),
         (
             "predictor.actuator_step_s",
-            reference.actuator_step_s * scale,
-            step_why("actuator_step_s", reference.actuator_step_s),
+            reference.actuator_step_s * capped,
+            step_why(
+                "actuator_step_s",
+                reference.actuator_step_s,
+                capped,
+                slew_rule,
+            ),
         ),
         (
             "predictor.thin_step_s",
-            reference.thin_step_s * scale,
-            step_why("thin_step_s", reference.thin_step_s),
+            reference.thin_step_s * capped,
+            step_why("thin_step_s", reference.thin_step_s, capped, thin_rule),
         ),
         (
             "predictor.thin_density_kg_m3",

@@ -380,3 +380,35 @@ fn validation_density_scaled_step_follows_its_rule() {
         alt += 0.05;
     }
 }
+
+#[test]
+fn validation_predictor_step_lengthens_for_a_slow_entry() {
+    // The derived drag steps keep the thesis vehicle's h V / H both ways: at Titan (6.5 km/s,
+    // a 38 km scale height at the pull-up) the vehicle crosses scale heights 0.245 times as
+    // fast, and PredGuid's drag step is 4.09 times the thesis's (16.4 s; the thin-air 20 s
+    // and the actuator's 0.5 s kept: with the thin-air step scaled too, 81.8 s, the errors
+    // were 0.37 km and 3.4e-4, outside the bounds below). Against a 0.5 s RK4 (the truth's step, 33 times finer than the
+    // derived one), from states every 20 s of closed-loop passes over
+    // the reference's corridor centre +-0.3 deg (the 3-sigma delivery error is 0.2 deg):
+    // the thesis's bounds (0.5 km with its +-50 km band, which Titan's target keeps; 2.5e-4
+    // relative above 2,000 km) and the same end class in 99 % of the predictions.
+    let c = Corridor {
+        file: Some("data/scenarios/titan_reference.toml"),
+        sets: vec!["guidance.mode=predguid".into()],
+        speeds_km_s: &[6.5],
+        angles_deg: &[-36.41, -36.11, -35.81],
+        top_altitude_km: 900.0,
+    };
+    let s = c.scenario();
+    let cfg: RunConfig = config(&s);
+    let derived = cfg.guidance.as_ref().unwrap().predictor();
+    assert!(
+        derived.step_s > 16.0 && derived.step_s < 17.0,
+        "Titan's derived step: {} s",
+        derived.step_s
+    );
+    let js = jobs(&sample_states(&c, 20.0), &s);
+    let w = compare(&cfg, &derived, &js, 0.5, 0.5);
+    println!("derived ({} s): {w}", derived.step_s);
+    w.assert_within(0.5, 2.5e-4, 0.99);
+}
