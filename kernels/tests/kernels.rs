@@ -115,12 +115,12 @@ fn validation_table_exponential_is_exact() {
 
 #[test]
 fn validation_table_kernel_matches_log_linear_interpolation() {
-    // The vector kernel (arithmetic segments of evenly spaced rows, fast exponential) against
-    // the log-linear interpolation written out with a binary search and libm's exp, at every
-    // row, one ulp either side, between rows, beyond both ends: within 1e-14 relative (the
-    // fast exp's 2 ulp and the slope form's rounding); 0 above the interface, NaN for NaN,
-    // and each lane its own (the scalar call gives the same bits). Uneven rows take the
-    // binary search in the kernel too.
+    // The vector kernel (segments from altitude buckets, the fast exponential) against the
+    // log-linear interpolation written out with a binary search and libm's exp, at every
+    // row, one ulp either side, between rows, beyond both ends, on evenly and unevenly spaced
+    // rows: within 1e-14 relative (the fast exp's 2 ulp and the slope form's rounding); 0
+    // above the interface, NaN for NaN, and each lane its own (the scalar call gives the
+    // same bits).
     let even: Vec<f64> = (0..=54).map(|i| i as f64 * 20.0 - 40.0).collect();
     let uneven: Vec<f64> = (0..=54)
         .map(|i| (i as f64).powf(1.3) * 9.0 - 40.0)

@@ -27,24 +27,60 @@ pub struct TabulatedAtmosphere {
     /// Per segment [i, i+1]: its first altitude (km), ln density there and the slope of ln
     /// density (1/km): the density kernel's gather.
     segments: Vec<[f64; 3]>,
-    /// (first altitude km, rows per km) when the rows are evenly spaced (the shipped tables):
-    /// the kernel finds a lane's segment arithmetically instead of by a binary search.
-    even_rows: Option<(f64, f64)>,
+    /// The kernel's segment index: altitudes in buckets no wider than the narrowest row
+    /// spacing, each holding the segment at its start (None: too many buckets).
+    buckets: Option<Buckets>,
+}
+
+/// Buckets over the rows' span: a lane's segment is its bucket's, or the next one (a bucket
+/// holds at most one row), instead of a binary search.
+#[derive(Clone, Debug, PartialEq)]
+struct Buckets {
+    first_altitude_km: f64,
+    per_km: f64,
+    segment: Vec<u32>,
+    /// Evenly spaced rows (the Titan and Neptune tables): a bucket is a segment, no look-up.
+    even: bool,
 }
 
 /// Spacing deviation, as a fraction of the mean spacing, below which the rows count as evenly
-/// spaced (a lane near a row may then take the neighbouring segment, whose line meets this
-/// one's at the row: the same density to rounding).
+/// spaced (a lane within rounding of a row may then take the neighbouring segment, whose
+/// line meets this one's at the row: the same density to rounding).
 const EVEN_SPACING_FRACTION: f64 = 1e-9;
 
-/// (first altitude, 1 / mean spacing) of evenly spaced rows (None otherwise).
-fn even_rows(altitude_km: &[f64]) -> Option<(f64, f64)> {
-    let n = altitude_km.len();
-    let mean = (altitude_km[n - 1] - altitude_km[0]) / (n - 1) as f64;
-    let even = altitude_km
-        .windows(2)
-        .all(|w| ((w[1] - w[0]) - mean).abs() <= EVEN_SPACING_FRACTION * mean);
-    even.then(|| (altitude_km[0], 1.0 / mean))
+/// The most buckets a table gets (8 MB of indices; a finer table takes the binary search).
+const MAX_BUCKETS: usize = 1 << 21;
+
+impl Buckets {
+    fn new(altitude_km: &[f64]) -> Option<Buckets> {
+        let n = altitude_km.len();
+        let narrowest = altitude_km
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min);
+        let span = altitude_km[n - 1] - altitude_km[0];
+        let mean = span / (n - 1) as f64;
+        let even = altitude_km
+            .windows(2)
+            .all(|w| ((w[1] - w[0]) - mean).abs() <= EVEN_SPACING_FRACTION * mean);
+        let count = (span / narrowest).ceil() + 1.0;
+        if !(count.is_finite() && count <= MAX_BUCKETS as f64) {
+            return None;
+        }
+        let per_km = 1.0 / if even { mean } else { narrowest };
+        let segment = (0..count as usize)
+            .map(|j| {
+                let h = altitude_km[0] + j as f64 * narrowest;
+                (altitude_km.partition_point(|&a| a <= h).clamp(1, n - 1) - 1) as u32
+            })
+            .collect();
+        Some(Buckets {
+            first_altitude_km: altitude_km[0],
+            per_km,
+            segment,
+            even,
+        })
+    }
 }
 
 /// (first altitude, ln density, slope of ln density) of every segment.
@@ -93,7 +129,7 @@ impl TabulatedAtmosphere {
         let ln_density: Vec<f64> = density_kg_m3.iter().map(|d| d.ln()).collect();
         Ok(Self {
             segments: segments(&altitude_km, &ln_density),
-            even_rows: even_rows(&altitude_km),
+            buckets: Buckets::new(&altitude_km),
             altitude_km,
             ln_density,
             temperature_k,
@@ -175,17 +211,29 @@ impl TabulatedAtmosphere {
         self.density_at_altitude_kg_m3(F64v::splat(h)).to_array()[0]
     }
 
-    /// The segment a lane at `h` interpolates on: arithmetic for evenly spaced rows, a binary
-    /// search otherwise (both clamped to the end segments, which extrapolate; NaN: the first).
+    /// The segment a lane at `h` interpolates on (the rows' segment holding h, the end
+    /// segments beyond them; NaN: the first): on evenly spaced rows its bucket; otherwise its
+    /// bucket's, moved to the row h has passed (rounding of the bucket's index can put h one
+    /// bucket off); a binary search where the buckets would be too many.
     #[inline(always)]
     fn kernel_segment(&self, h: f64) -> usize {
-        let last = self.segments.len() - 1;
-        match self.even_rows {
-            Some((a0_km, rows_per_km)) => {
-                ((h - a0_km) * rows_per_km).floor().clamp(0.0, last as f64) as usize
-            }
-            None => self.segment(h),
+        let Some(b) = &self.buckets else {
+            return self.segment(h);
+        };
+        let (a, last) = (&self.altitude_km, self.segments.len() - 1);
+        let j = ((h - b.first_altitude_km) * b.per_km).floor();
+        if b.even {
+            return j.clamp(0.0, last as f64) as usize;
         }
+        let j = j.clamp(0.0, (b.segment.len() - 1) as f64) as usize;
+        let mut k = b.segment[j] as usize;
+        while k < last && a[k + 1] <= h {
+            k += 1;
+        }
+        while k > 0 && a[k] > h {
+            k -= 1;
+        }
+        k
     }
 
     pub fn temperature_k(&self, h: f64) -> Option<f64> {
