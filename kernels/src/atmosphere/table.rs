@@ -28,7 +28,8 @@ pub struct TabulatedAtmosphere {
     /// density (1/km): the density kernel's gather.
     segments: Vec<[f64; 3]>,
     /// The kernel's segment index: altitudes in buckets no wider than the narrowest row
-    /// spacing, each holding the segment at its start (None: too many buckets).
+    /// spacing, each holding the segment at its start (evenly spaced rows: the segments
+    /// themselves; None: too many buckets).
     buckets: Option<Buckets>,
 }
 
@@ -63,11 +64,20 @@ impl Buckets {
         let even = altitude_km
             .windows(2)
             .all(|w| ((w[1] - w[0]) - mean).abs() <= EVEN_SPACING_FRACTION * mean);
+        if even {
+            // A bucket is a segment: nothing to look up.
+            return Some(Buckets {
+                first_altitude_km: altitude_km[0],
+                per_km: 1.0 / mean,
+                segment: Vec::new(),
+                even,
+            });
+        }
         let count = (span / narrowest).ceil() + 1.0;
         if !(count.is_finite() && count <= MAX_BUCKETS as f64) {
             return None;
         }
-        let per_km = 1.0 / if even { mean } else { narrowest };
+        let per_km = 1.0 / narrowest;
         let segment = (0..count as usize)
             .map(|j| {
                 let h = altitude_km[0] + j as f64 * narrowest;
