@@ -79,6 +79,13 @@ impl Side<'_> {
         excess / (self.scenario.vehicle.lift_to_drag * self.entry_drag_m_s2(h_km))
     }
 
+    /// The orbit's dynamical time at the entry interface, sqrt(r^3 / mu), s: the time scale on
+    /// which gravity turns the path where drag hardly acts.
+    pub fn interface_dynamical_time_s(&self) -> f64 {
+        let r = self.scenario.planet.radius_km + self.atmosphere.interface_altitude_km();
+        (r * r * r / self.scenario.planet.mu_km3_s2).sqrt()
+    }
+
     /// The nominal model's density scale height at `h_km`, km (central difference over
     /// +-0.5 km).
     pub fn scale_height_km(&self, h_km: f64) -> f64 {
@@ -255,17 +262,21 @@ pub fn steady_state_gain(q: f64, r: f64) -> f64 {
 }
 
 /// The predictor's fixed steps from the tuned reference's (`reference`: its `step_s`,
-/// `actuator_step_s`, `thin_step_s`, `thin_density_kg_m3`). RK4's error per step grows with the step times the
-/// rate at which the forces change, and along a pass that rate is how fast the vehicle
-/// crosses density scale heights, V / H; the drag step (`step_s`) keeps the reference's
+/// `actuator_step_s`, `thin_step_s`, `thin_density_kg_m3`). RK4's error per step grows with
+/// the step times the rate at which the forces change, and along a pass that rate is how
+/// fast the vehicle crosses density scale heights, V / H; the drag step (`step_s`) keeps the reference's
 /// h V / H at the bottoms of the two full-lift-up pull-ups, shorter for a faster entry and
 /// longer for a slower one (Titan: 4.09 times the thesis's, validated by
 /// `validation_predictor_step_lengthens_for_a_slow_entry`). The actuator's step resolves the
-/// bank's slew, whose time is the vehicle's, and the thin-air step (`thin_step_s`) the
-/// orbit's, where drag hardly acts (at Titan's 4.09 it doubled the predictor's error): both
-/// follow a faster entry down, never longer than the reference's. The thin density, above which drag hardly acts, is where this
-/// vehicle's drag per unit speed, rho V / (2 beta), is the reference's at its thin density.
-/// Each is the reference's value when either nominal entry at full lift up does not exit.
+/// bank's slew, whose time is the vehicle's: it follows a faster entry down, never longer
+/// than the reference's. The thin-air step (`thin_step_s`) resolves both the drag that is
+/// left and the orbit's turn under gravity: the reference's scaled by the shorter of the
+/// drag's time (the reference's V / H over this entry's) and the orbit's (the dynamical
+/// time sqrt(r^3 / mu) at the interface over the reference's). Titan: 2.23 times the
+/// thesis's orbit time, the drag's 4.09 (the drag's alone doubled the predictor's error).
+/// The thin density, above which drag hardly acts, is where this vehicle's drag per unit
+/// speed, rho V / (2 beta), is the reference's at its thin density. Each is the reference's
+/// value when either nominal entry at full lift up does not exit.
 pub fn predictor_steps(
     inp: &DeriveInputs,
     reference: &crate::guidance::predictor::PredictorFallbacks,
@@ -302,11 +313,16 @@ pub fn predictor_steps(
     } else {
         1.0
     };
-    // The drag step keeps h V / H both ways; the actuator's step resolves the bank's slew (a
-    // time of the vehicle's) and the thin-air step the orbit's (drag hardly acts there):
-    // neither longer than the reference's.
+    // Drag: h V / H both ways; the slew: never longer; thin air: the faster of drag and orbit.
     let scale = 1.0 / rate;
     let capped = scale.min(1.0);
+    let orbit = f.interface_dynamical_time_s() / r.interface_dynamical_time_s();
+    let orbit = if orbit.is_finite() && orbit > 0.0 {
+        orbit
+    } else {
+        1.0
+    };
+    let thin_scale = scale.min(orbit);
     let step_why = |name: &str, v: f64, k: f64, rule: &str| {
         format!(
             "the reference's {name} {v} s x {k:.4}: {rule}, V / H = {:.4} x the reference's (entry speed over the density scale height at the bottom of the full-lift-up pull-up, {hf} km against {hr} km)",
@@ -316,8 +332,9 @@ pub fn predictor_steps(
     let drag_rule = "the reference's V / H over this entry's";
     let slew_rule =
         "min(1, the reference's V / H over this entry's): the bank's slew takes the vehicle's time";
-    let thin_rule =
-        "min(1, the reference's V / H over this entry's): in thin air the orbit's time rules";
+    let thin_rule = format!(
+        "the shorter of the drag's time (the reference's V / H over this entry's, {scale:.4}) and the orbit's (the interface dynamical time sqrt(r^3 / mu) over the reference's, {orbit:.4})"
+    );
     let beta = f.scenario.vehicle.ballistic_coefficient_kg_m2
         / r.scenario.vehicle.ballistic_coefficient_kg_m2;
     let thin = reference.thin_density_kg_m3 * beta * vr / vf;
@@ -339,8 +356,8 @@ pub fn predictor_steps(
         ),
         (
             "predictor.thin_step_s",
-            reference.thin_step_s * capped,
-            step_why("thin_step_s", reference.thin_step_s, capped, thin_rule),
+            reference.thin_step_s * thin_scale,
+            step_why("thin_step_s", reference.thin_step_s, thin_scale, &thin_rule),
         ),
         (
             "predictor.thin_density_kg_m3",

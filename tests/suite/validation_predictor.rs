@@ -385,10 +385,12 @@ fn validation_density_scaled_step_follows_its_rule() {
 fn validation_predictor_step_lengthens_for_a_slow_entry() {
     // The derived drag steps keep the thesis vehicle's h V / H both ways: at Titan (6.5 km/s,
     // a 38 km scale height at the pull-up) the vehicle crosses scale heights 0.245 times as
-    // fast, and PredGuid's drag step is 4.09 times the thesis's (16.4 s; the thin-air 20 s
-    // and the actuator's 0.5 s kept: with the thin-air step scaled too, 81.8 s, the errors
-    // were 0.37 km and 3.4e-4, outside the bounds below). Against a 0.5 s RK4 (the truth's step, 33 times finer than the
-    // derived one), from states every 20 s of closed-loop passes over
+    // fast, and PredGuid's drag step is 4.09 times the thesis's (16.4 s). The thin-air step
+    // follows the shorter of that and the orbit's time (Titan's interface dynamical time
+    // sqrt(r^3 / mu) is 2.23 times Mars's): 44.6 s (with the drag's 4.09, 81.8 s, the errors
+    // were 0.37 km and 3.4e-4, outside the bounds below); the actuator's 0.5 s kept. Against
+    // a 0.5 s RK4 (the truth's step, 33 times finer than the derived drag step), from states
+    // every 20 s of closed-loop passes over
     // the reference's corridor centre +-0.3 deg (the 3-sigma delivery error is 0.2 deg):
     // the thesis's bounds (0.5 km with its +-50 km band, which Titan's target keeps; 2.5e-4
     // relative above 2,000 km) and the same end class in 99 % of the predictions.
@@ -407,8 +409,13 @@ fn validation_predictor_step_lengthens_for_a_slow_entry() {
         "Titan's derived step: {} s",
         derived.step_s
     );
+    let thin_s = derived.tiers.step_s[derived.tiers.len - 1];
+    assert!(
+        thin_s > 44.0 && thin_s < 45.2,
+        "Titan's derived thin-air step: {thin_s} s"
+    );
     let js = jobs(&sample_states(&c, 20.0), &s);
     let w = compare(&cfg, &derived, &js, 0.5, 0.5);
-    println!("derived ({} s): {w}", derived.step_s);
+    println!("derived ({} s, thin air {thin_s} s): {w}", derived.step_s);
     w.assert_within(0.5, 2.5e-4, 0.99);
 }
