@@ -331,11 +331,12 @@ fn validation_predictor_matches_a_fine_fixed_step_fnpag() {
 #[test]
 fn validation_density_scaled_step_follows_its_rule() {
     // The fixed step's tiers against their rule h(rho) = thin_step_s (thin_density / rho)^p
-    // within [step_s, thin_step_s], on the nominal COSPAR profile every 50 m from 0 to the
+    // within [MIN_STEP_FRACTION x step_s, thin_step_s] (longer than step_s in thinner air,
+    // shorter in denser), on the nominal COSPAR profile every 50 m from 0 to the
     // interface: a tier never flies a longer step than the rule at the lane's density, and
     // never more than one tier ratio (< 2^(1/2)) shorter, but for the bisection's 1 m at a
     // tier floor (a density change of 1e-4, a 2e-5 change of the rule).
-    use aerocap::guidance::predictor::PredictorTable;
+    use aerocap::guidance::predictor::{PredictorTable, MIN_STEP_FRACTION};
     use aerocap::kernels::{DensityModel, F64v};
     let s = scenario(&[]);
     let cfg = config(&s);
@@ -361,11 +362,13 @@ fn validation_density_scaled_step_follows_its_rule() {
     let rule = |rho: f64| {
         let h =
             table.thin_step_s * (table.thin_density_kg_m3 / rho).powf(table.density_step_exponent);
-        h.clamp(table.step_s, table.thin_step_s)
+        h.clamp(MIN_STEP_FRACTION * table.step_s, table.thin_step_s)
     };
+    let shortest = tiers.below_s.expect("a density-scaled rule has a shortest step");
+    assert!((shortest - MIN_STEP_FRACTION * table.step_s).abs() < 1e-12);
     let ratio_max = (1..tiers.len)
         .map(|k| tiers.step_s[k] / tiers.step_s[k - 1])
-        .fold(tiers.step_s[0] / table.step_s, f64::max);
+        .fold(tiers.step_s[0] / shortest, f64::max);
     let top = cfg.atmosphere.interface_altitude_km();
     let mut alt = 0.0;
     while alt < top {

@@ -34,4 +34,4 @@ pub use table::{
     Adaptive, PredictorFallbacks, PredictorSettings, PredictorTable,
     POSITION_PER_VELOCITY_TOLERANCE_S, PREDICTOR_RULES,
 };
-pub use tiers::{StepRule, StepTiers, MAX_STEP_TIERS};
+pub use tiers::{StepRule, StepTiers, MAX_STEP_TIERS, MIN_STEP_FRACTION};
