@@ -261,6 +261,26 @@ pub fn steady_state_gain(q: f64, r: f64) -> f64 {
     p_prior / (p_prior + r)
 }
 
+/// How fast this entry crosses density scale heights against the reference, (V / H) over
+/// the reference's (entry speed over the density scale height at the bottom of each
+/// full-lift-up pull-up; 1 where that is not a positive number), with the two pull-up
+/// altitudes, km. None when either nominal entry at full lift up does not exit.
+pub fn scale_height_rate(inp: &DeriveInputs) -> Option<(f64, f64, f64)> {
+    let (f, r) = (&inp.flown, &inp.reference);
+    let (hf, hr) = (f.facts.pull_up_altitude_km?, r.facts.pull_up_altitude_km?);
+    let rate = (f.facts.entry_relative_speed_km_s / f.scale_height_km(hf))
+        / (r.facts.entry_relative_speed_km_s / r.scale_height_km(hr));
+    Some((
+        if rate.is_finite() && rate > 0.0 {
+            rate
+        } else {
+            1.0
+        },
+        hf,
+        hr,
+    ))
+}
+
 /// The predictor's fixed steps from the tuned reference's (`reference`: its `step_s`,
 /// `actuator_step_s`, `thin_step_s`, `thin_density_kg_m3`). RK4's error per step grows with
 /// the step times the rate at which the forces change, and along a pass that rate is how
@@ -282,7 +302,7 @@ pub fn predictor_steps(
     reference: &crate::guidance::predictor::PredictorFallbacks,
 ) -> Vec<(&'static str, f64, String)> {
     let (f, r) = (&inp.flown, &inp.reference);
-    let (Some(hf), Some(hr)) = (f.facts.pull_up_altitude_km, r.facts.pull_up_altitude_km) else {
+    let Some((rate, hf, hr)) = scale_height_rate(inp) else {
         let why = "the reference's: the nominal entry at full lift up does not exit";
         return vec![
             ("predictor.step_s", reference.step_s, why.to_string()),
@@ -307,12 +327,6 @@ pub fn predictor_steps(
         f.facts.entry_relative_speed_km_s,
         r.facts.entry_relative_speed_km_s,
     );
-    let rate = (vf / f.scale_height_km(hf)) / (vr / r.scale_height_km(hr));
-    let rate = if rate.is_finite() && rate > 0.0 {
-        rate
-    } else {
-        1.0
-    };
     // Drag: h V / H both ways; the slew: never longer; thin air: the faster of drag and orbit.
     let scale = 1.0 / rate;
     let capped = scale.min(1.0);

@@ -364,7 +364,9 @@ fn validation_density_scaled_step_follows_its_rule() {
             table.thin_step_s * (table.thin_density_kg_m3 / rho).powf(table.density_step_exponent);
         h.clamp(MIN_STEP_FRACTION * table.step_s, table.thin_step_s)
     };
-    let shortest = tiers.below_s.expect("a density-scaled rule has a shortest step");
+    let shortest = tiers
+        .below_s
+        .expect("a density-scaled rule has a shortest step");
     assert!((shortest - MIN_STEP_FRACTION * table.step_s).abs() < 1e-12);
     let ratio_max = (1..tiers.len)
         .map(|k| tiers.step_s[k] / tiers.step_s[k - 1])

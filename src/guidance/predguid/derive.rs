@@ -6,7 +6,7 @@
 use super::params::thesis;
 use crate::guidance::derived::Derived;
 use crate::guidance::similarity::{
-    density_fit, horizon_s, predictor_steps, round_altitude, DeriveInputs, Side,
+    density_fit, horizon_s, predictor_steps, round_altitude, scale_height_rate, DeriveInputs, Side,
 };
 
 /// The cruise altitude and why: where holding altitude at the entry speed takes the thesis
@@ -38,6 +38,31 @@ fn cruise_altitude_km(f: &Side, r: &Side) -> (f64, String) {
 /// loop's natural frequency squared scales with it).
 fn lift_per_scale_height(s: &Side, h_km: f64) -> f64 {
     s.scenario.vehicle.lift_to_drag * s.entry_drag_m_s2(h_km) / (s.scale_height_km(h_km) * 1e3)
+}
+
+/// The targeting cycle's period and why: the thesis's 2 s (0.5 Hz) on an entry that crosses
+/// density scale heights as fast as the thesis's; a slower one (Titan: 0.245 times the
+/// thesis's V / H) drifts off its solution that much more slowly, so the period grows by the
+/// same factor (the predictor's drag step follows the same ratio). Never shorter than the
+/// thesis's: a faster cycle re-solves on navigation noise rather than on drift (4,000-case
+/// Monte Carlos at 1 s: delta-V p99 +45 % on the Earth reference, +128 % on the mid-L/D
+/// Mars vehicle, docs/guidance.md). Flown as the nearest whole number of command periods.
+fn desired_bank_period_s(inp: &DeriveInputs) -> (f64, String) {
+    let Some((rate, _, _)) = scale_height_rate(inp) else {
+        return (
+            thesis::DESIRED_BANK_PERIOD_S,
+            "the thesis's: the nominal entry at full lift up does not exit".into(),
+        );
+    };
+    let k = (1.0 / rate).max(1.0);
+    (
+        thesis::DESIRED_BANK_PERIOD_S * k,
+        format!(
+            "the thesis's {} s x max(1, {:.4}): the thesis's V / H over this entry's, never shorter than the thesis's",
+            thesis::DESIRED_BANK_PERIOD_S,
+            1.0 / rate
+        ),
+    )
 }
 
 /// Guidance keeps commanding below its start load on the way out when the drag there can
@@ -121,6 +146,8 @@ pub fn derive(inp: &DeriveInputs) -> Derived {
             if tail.abs() > limit { "more than" } else { "at most" }
         ),
     );
+    let (period, why) = desired_bank_period_s(inp);
+    d.insert("desired_bank_period_s", period, why);
     for (k, v, why) in predictor_steps(inp, &thesis::PREDICTOR) {
         d.insert(k, v, why);
     }

@@ -28,6 +28,8 @@ pub enum EnergyManagement {
 /// scenario that is only checked, not flown, carries): data/guidance/predguid.toml.
 pub mod thesis {
     use crate::guidance::predictor::PredictorFallbacks;
+    /// Thesis 3.3.1: the desired bank is updated at 0.5 Hz, s.
+    pub const DESIRED_BANK_PERIOD_S: f64 = 2.0;
     /// Thesis 3.3 (Fuhry 1988): constant-altitude cruise, km.
     pub const CRUISE_ALTITUDE_KM: f64 = 34.0;
     /// This project's altitude loop for the thesis vehicle (data file), rad/s.
@@ -59,7 +61,7 @@ pub mod thesis {
 #[serde(deny_unknown_fields)]
 struct Table {
     command_period_s: f64,
-    desired_bank_period_s: f64,
+    desired_bank_period_s: Auto,
     phase_check_period_s: f64,
     initial_bank_deg: f64,
     bank_min_deg: f64,
@@ -199,10 +201,14 @@ fn check(g: &Table, ctx: &LawContext) -> Result<(), ScenarioError> {
             "sim.step_s",
         )?;
     }
-    for (k, v) in [
-        ("desired_bank_period_s", g.desired_bank_period_s),
-        ("phase_check_period_s", g.phase_check_period_s),
-    ] {
+    let desired = match g.desired_bank_period_s {
+        Auto::Value(x) => Some(("desired_bank_period_s", x)),
+        Auto::Derive => None,
+    };
+    for (k, v) in desired
+        .into_iter()
+        .chain([("phase_check_period_s", g.phase_check_period_s)])
+    {
         check_multiple(&f(k), v, g.command_period_s, &f("command_period_s"))?;
     }
     Ok(())
@@ -255,7 +261,15 @@ impl PredGuidParams {
         PredGuidParams {
             command_period_s: g.command_period_s,
             command_every_steps: every(g.command_period_s, s.sim.step_s),
-            desired_every_passes: every(g.desired_bank_period_s, g.command_period_s),
+            desired_every_passes: every(
+                resolve(
+                    g.desired_bank_period_s,
+                    "desired_bank_period_s",
+                    d,
+                    thesis::DESIRED_BANK_PERIOD_S,
+                ),
+                g.command_period_s,
+            ),
             phase_check_every_passes: every(g.phase_check_period_s, g.command_period_s),
             initial_bank_rad: g.initial_bank_deg.to_radians(),
             bank_min_rad: g.bank_min_deg.to_radians(),
