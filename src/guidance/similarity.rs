@@ -270,22 +270,23 @@ pub fn scale_height_rate(inp: &DeriveInputs) -> Option<(f64, f64, f64)> {
     let (hf, hr) = (f.facts.pull_up_altitude_km?, r.facts.pull_up_altitude_km?);
     let rate = (f.facts.entry_relative_speed_km_s / f.scale_height_km(hf))
         / (r.facts.entry_relative_speed_km_s / r.scale_height_km(hr));
-    Some((
-        if rate.is_finite() && rate > 0.0 {
-            rate
-        } else {
-            1.0
-        },
-        hf,
-        hr,
-    ))
+    Some((positive_or_one(rate), hf, hr))
+}
+
+/// A ratio of two sides' scales where it is a positive number, else 1 (the reference's).
+fn positive_or_one(ratio: f64) -> f64 {
+    if ratio.is_finite() && ratio > 0.0 {
+        ratio
+    } else {
+        1.0
+    }
 }
 
 /// The predictor's fixed steps from the tuned reference's (`reference`: its `step_s`,
 /// `actuator_step_s`, `thin_step_s`, `thin_density_kg_m3`). RK4's error per step grows with
 /// the step times the rate at which the forces change, and along a pass that rate is how
-/// fast the vehicle crosses density scale heights, V / H; the drag step (`step_s`) keeps the reference's
-/// h V / H at the bottoms of the two full-lift-up pull-ups, shorter for a faster entry and
+/// fast the vehicle crosses density scale heights, V / H; the drag step (`step_s`) keeps the
+/// reference's h V / H at the bottoms of the two full-lift-up pull-ups, shorter for a faster entry and
 /// longer for a slower one (Titan: 4.09 times the thesis's, validated by
 /// `validation_predictor_step_lengthens_for_a_slow_entry`). The actuator's step resolves the
 /// bank's slew, whose time is the vehicle's: it follows a faster entry down, never longer
@@ -330,12 +331,7 @@ pub fn predictor_steps(
     // Drag: h V / H both ways; the slew: never longer; thin air: the faster of drag and orbit.
     let scale = 1.0 / rate;
     let capped = scale.min(1.0);
-    let orbit = f.interface_dynamical_time_s() / r.interface_dynamical_time_s();
-    let orbit = if orbit.is_finite() && orbit > 0.0 {
-        orbit
-    } else {
-        1.0
-    };
+    let orbit = positive_or_one(f.interface_dynamical_time_s() / r.interface_dynamical_time_s());
     let thin_scale = scale.min(orbit);
     let step_why = |name: &str, v: f64, k: f64, rule: &str| {
         format!(
