@@ -13,7 +13,7 @@ use super::lanes::{get, lanes_of, mask_of, set, Lanes};
 use super::navigation::NavLane;
 use super::pass::guidance_pass;
 use super::record::Trajectory;
-use super::summary::{summarize, ExitState, LaneEnd, LaneStatus};
+use super::summary::{summarize_all, ExitState, LaneEnd, LaneStatus};
 use super::CaseOutput;
 use crate::guidance::law::{LaneStart, Via};
 use aerocap_kernels::actuator::{slew, BankState};
@@ -45,6 +45,30 @@ impl Group {
         Group {
             lanes: Lanes::idle(cfg),
             slots: Default::default(),
+            ended: Vec::with_capacity(LANES),
+        }
+    }
+
+    /// Summarize the ended lanes into `out` (at a full vector of them, or at the end).
+    fn flush_ended(&mut self, ctx: &StepCtx, out: &mut [Option<CaseOutput>], at_least: usize) {
+        if self.ended.is_empty() || self.ended.len() < at_least {
+            return;
+        }
+        let (cases, rest): (Vec<usize>, Vec<_>) = self
+            .ended
+            .drain(..)
+            .map(|(case, end, trajectory)| (case, (end, trajectory)))
+            .unzip();
+        let (ends, trajectories): (Vec<LaneEnd>, Vec<_>) = rest.into_iter().unzip();
+        let summaries = summarize_all(ctx.cfg, ends);
+        for ((case, summary), trajectory) in cases.into_iter().zip(summaries).zip(trajectories) {
+            out[case] = Some(CaseOutput {
+                summary,
+                trajectory,
+            });
+            if let Some(d) = ctx.done {
+                d.fetch_add(1, Ordering::Relaxed);
+            }
         }
     }
 
@@ -443,14 +467,9 @@ impl Group {
             if let Some(t) = trajectory.as_mut() {
                 t.finish();
             }
-            out[s.case] = Some(CaseOutput {
-                summary: summarize(ctx.cfg, end),
-                trajectory,
-            });
-            if let Some(d) = ctx.done {
-                d.fetch_add(1, Ordering::Relaxed);
-            }
+            self.ended.push((s.case, end, trajectory));
         }
+        self.flush_ended(ctx, out, LANES);
     }
 }
 
@@ -582,6 +601,9 @@ pub(crate) fn run_chunk(
                 g.step(&ctx, cases, &mut out, counters);
             }
         }
+    }
+    for g in groups.iter_mut() {
+        g.flush_ended(&ctx, &mut out, 1);
     }
     out.into_iter()
         .map(|o| o.expect("every case ran"))

@@ -7,7 +7,7 @@ use super::gauss_markov::GmLane;
 use super::lanes::Lanes;
 use super::navigation::NavLane;
 use super::record::Trajectory;
-use super::summary::ExitState;
+use super::summary::{ExitState, LaneEnd};
 use crate::guidance::law::LaneGuidance;
 use aerocap_kernels::LANES;
 use glam::DVec3;
@@ -94,4 +94,7 @@ impl Slot {
 pub(crate) struct Group {
     pub lanes: Lanes,
     pub slots: [Option<Slot>; LANES],
+    /// Ended lanes (case, end, trajectory) waiting for a vector of them to be summarized
+    /// (their coasts to apoapsis fly together).
+    pub ended: Vec<(usize, LaneEnd, Option<Trajectory>)>,
 }

@@ -3,7 +3,7 @@
 use super::config::RunConfig;
 use super::diagnostics::{CaseDiagnostics, FailureSignature};
 use crate::orbit::{post_capture_dv, Elements};
-use aerocap_kernels::{coast, DensityModel, V3};
+use aerocap_kernels::{coast, DensityModel, F64v, LANES, V3};
 use glam::DVec3;
 use serde::Serialize;
 
@@ -156,10 +156,12 @@ struct CaptureOrbit {
     coast_time_s: Option<f64>,
 }
 
-/// Carry the state (r, v) to its first apoapsis by the run's coast (`sim.coast`).
-fn capture_orbit(cfg: &RunConfig, r: DVec3, v: DVec3) -> CaptureOrbit {
+/// The orbits after exit of `states` (r, v) by the run's coast (`sim.coast`): the osculating
+/// orbit of a state that is not elliptic or under a two-body coast, else the zonal coast to
+/// the first apoapsis, flown a vector of states at a time (a coast depends only on its own
+/// state: the same bits whatever shares its vector).
+fn capture_orbits(cfg: &RunConfig, states: &[(DVec3, DVec3)]) -> Vec<CaptureOrbit> {
     let mu = cfg.planet.mu_km3_s2;
-    let at_exit = Elements::from_rv(mu, r, v);
     let osculating = |el: &Elements, dt: Option<f64>| CaptureOrbit {
         captured: el.is_elliptic(),
         apoapsis_radius_km: el.apoapsis_radius_km,
@@ -168,43 +170,69 @@ fn capture_orbit(cfg: &RunConfig, r: DVec3, v: DVec3) -> CaptureOrbit {
         inclination_deg: el.inclination_rad.to_degrees(),
         coast_time_s: dt,
     };
-    if !at_exit.is_elliptic() || cfg.coast == super::config::Coast::TwoBody {
-        return osculating(&at_exit, at_exit.time_to_apoapsis_s());
-    }
-    let apo = coast::to_apoapsis(
-        &cfg.planet,
-        V3::splat(r.to_array()),
-        V3::splat(v.to_array()),
-        coast::COAST_STEPS,
-    );
-    let (ra, dt) = (apo.radius_km.to_array()[0], apo.dt_s.to_array()[0]);
-    let there = Elements::from_rv(mu, DVec3::from(apo.r.lane(0)), DVec3::from(apo.v.lane(0)));
-    CaptureOrbit {
-        apoapsis_radius_km: Some(ra),
-        // At r.v = 0 the osculating orbit has its apsides at r: the other one is the periapsis.
-        periapsis_radius_km: there.periapsis_radius_km.min(ra),
-        ..osculating(&there, Some(dt))
-    }
-}
-
-pub(crate) fn summarize(cfg: &RunConfig, end: LaneEnd) -> Summary {
-    let mut s = classify(cfg, end);
-    s.failure_signature = FailureSignature::of(&s, cfg.target_apoapsis_altitude_km);
-    s
-}
-
-fn classify(cfg: &RunConfig, end: LaneEnd) -> Summary {
-    let source = orbit_source(cfg, &end);
-    let target_normal = end.target_normal;
-    let mut s = unclassified(end);
-    match source {
-        Err(outcome) => s.outcome = outcome,
-        Ok(from) => {
-            add_orbit(cfg, &mut s, &from, target_normal);
-            s.outcome = outcome(cfg, &s);
+    let mut orbits: Vec<Option<CaptureOrbit>> = Vec::with_capacity(states.len());
+    let mut zonal = Vec::new();
+    for (i, &(r, v)) in states.iter().enumerate() {
+        let at_exit = Elements::from_rv(mu, r, v);
+        if !at_exit.is_elliptic() || cfg.coast == super::config::Coast::TwoBody {
+            orbits.push(Some(osculating(&at_exit, at_exit.time_to_apoapsis_s())));
+        } else {
+            orbits.push(None);
+            zonal.push(i);
         }
     }
-    s
+    for batch in zonal.chunks(LANES) {
+        // Unused lanes repeat the first state.
+        let at = |k: usize| states[batch[k.min(batch.len() - 1)]];
+        let comp = |f: &dyn Fn((DVec3, DVec3)) -> f64| F64v::new(std::array::from_fn(|k| f(at(k))));
+        let r = V3::new(comp(&|s| s.0.x), comp(&|s| s.0.y), comp(&|s| s.0.z));
+        let v = V3::new(comp(&|s| s.1.x), comp(&|s| s.1.y), comp(&|s| s.1.z));
+        let apo = coast::to_apoapsis(&cfg.planet, r, v, coast::COAST_STEPS);
+        for (k, &i) in batch.iter().enumerate() {
+            let (ra, dt) = (apo.radius_km.to_array()[k], apo.dt_s.to_array()[k]);
+            let there =
+                Elements::from_rv(mu, DVec3::from(apo.r.lane(k)), DVec3::from(apo.v.lane(k)));
+            orbits[i] = Some(CaptureOrbit {
+                apoapsis_radius_km: Some(ra),
+                // At r.v = 0 the osculating orbit has its apsides at r: the other one is the
+                // periapsis.
+                periapsis_radius_km: there.periapsis_radius_km.min(ra),
+                ..osculating(&there, Some(dt))
+            });
+        }
+    }
+    orbits
+        .into_iter()
+        .map(|o| o.expect("every state has its orbit"))
+        .collect()
+}
+
+/// The summaries of lane ends (their zonal coasts flown together, [`capture_orbits`]).
+pub(crate) fn summarize_all(cfg: &RunConfig, ends: Vec<LaneEnd>) -> Vec<Summary> {
+    let sources: Vec<Result<ExitState, Outcome>> =
+        ends.iter().map(|e| orbit_source(cfg, e)).collect();
+    let states: Vec<(DVec3, DVec3)> = sources
+        .iter()
+        .filter_map(|s| s.as_ref().ok().map(|f| (f.r, f.v)))
+        .collect();
+    let mut orbits = capture_orbits(cfg, &states).into_iter();
+    ends.into_iter()
+        .zip(sources)
+        .map(|(end, source)| {
+            let target_normal = end.target_normal;
+            let mut s = unclassified(end);
+            match source {
+                Err(outcome) => s.outcome = outcome,
+                Ok(from) => {
+                    let orbit = orbits.next().expect("an orbit per exit state");
+                    add_orbit(cfg, &mut s, &from, &orbit, target_normal);
+                    s.outcome = outcome(cfg, &s);
+                }
+            }
+            s.failure_signature = FailureSignature::of(&s, cfg.target_apoapsis_altitude_km);
+            s
+        })
+        .collect()
 }
 
 /// The state the orbit is read from: the first exit when the flight went on after it
@@ -265,9 +293,14 @@ fn unclassified(end: LaneEnd) -> Summary {
 }
 
 /// The orbit after the pass from `from` and its post-capture delta-V to the target.
-fn add_orbit(cfg: &RunConfig, s: &mut Summary, from: &ExitState, target_normal: DVec3) {
+fn add_orbit(
+    cfg: &RunConfig,
+    s: &mut Summary,
+    from: &ExitState,
+    orbit: &CaptureOrbit,
+    target_normal: DVec3,
+) {
     let radius = cfg.planet.radius_km;
-    let orbit = capture_orbit(cfg, from.r, from.v);
     s.inclination_deg = Some(orbit.inclination_deg);
     s.periapsis_altitude_km = Some(orbit.periapsis_radius_km - radius);
     s.captured = orbit.captured;
