@@ -52,6 +52,15 @@ impl V3 {
             o.z.mul_add(s, self.z),
         )
     }
+    /// One plain array per lane (the inverse of [`Self::lane`]).
+    #[inline]
+    pub fn from_lanes(lanes: [[f64; 3]; crate::LANES]) -> Self {
+        Self::new(
+            F64v::new(lanes.map(|x| x[0])),
+            F64v::new(lanes.map(|x| x[1])),
+            F64v::new(lanes.map(|x| x[2])),
+        )
+    }
     /// Lane `i` as a plain array.
     #[inline]
     pub fn lane(self, i: usize) -> [f64; 3] {

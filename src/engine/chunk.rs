@@ -54,12 +54,12 @@ impl Group {
         if self.ended.is_empty() || self.ended.len() < at_least {
             return;
         }
-        let (cases, rest): (Vec<usize>, Vec<_>) = self
-            .ended
-            .drain(..)
-            .map(|(case, end, trajectory)| (case, (end, trajectory)))
-            .unzip();
-        let (ends, trajectories): (Vec<LaneEnd>, Vec<_>) = rest.into_iter().unzip();
+        let (mut cases, mut ends, mut trajectories) = (vec![], vec![], vec![]);
+        for (case, end, trajectory) in self.ended.drain(..) {
+            cases.push(case);
+            ends.push(end);
+            trajectories.push(trajectory);
+        }
         let summaries = summarize_all(ctx.cfg, ends);
         for ((case, summary), trajectory) in cases.into_iter().zip(summaries).zip(trajectories) {
             out[case] = Some(CaseOutput {

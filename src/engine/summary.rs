@@ -3,7 +3,7 @@
 use super::config::RunConfig;
 use super::diagnostics::{CaseDiagnostics, FailureSignature};
 use crate::orbit::{post_capture_dv, Elements};
-use aerocap_kernels::{coast, DensityModel, F64v, LANES, V3};
+use aerocap_kernels::{coast, DensityModel, LANES, V3};
 use glam::DVec3;
 use serde::Serialize;
 
@@ -182,11 +182,10 @@ fn capture_orbits(cfg: &RunConfig, states: &[(DVec3, DVec3)]) -> Vec<CaptureOrbi
         }
     }
     for batch in zonal.chunks(LANES) {
-        // Unused lanes repeat the first state.
+        // Unused lanes repeat the batch's last state.
         let at = |k: usize| states[batch[k.min(batch.len() - 1)]];
-        let comp = |f: &dyn Fn((DVec3, DVec3)) -> f64| F64v::new(std::array::from_fn(|k| f(at(k))));
-        let r = V3::new(comp(&|s| s.0.x), comp(&|s| s.0.y), comp(&|s| s.0.z));
-        let v = V3::new(comp(&|s| s.1.x), comp(&|s| s.1.y), comp(&|s| s.1.z));
+        let r = V3::from_lanes(std::array::from_fn(|k| at(k).0.to_array()));
+        let v = V3::from_lanes(std::array::from_fn(|k| at(k).1.to_array()));
         let apo = coast::to_apoapsis(&cfg.planet, r, v, coast::COAST_STEPS);
         for (k, &i) in batch.iter().enumerate() {
             let (ra, dt) = (apo.radius_km.to_array()[k], apo.dt_s.to_array()[k]);

@@ -201,15 +201,15 @@ fn check(g: &Table, ctx: &LawContext) -> Result<(), ScenarioError> {
             "sim.step_s",
         )?;
     }
-    let desired = match g.desired_bank_period_s {
-        Auto::Value(x) => Some(("desired_bank_period_s", x)),
-        Auto::Derive => None,
-    };
-    for (k, v) in desired
-        .into_iter()
-        .chain([("phase_check_period_s", g.phase_check_period_s)])
-    {
-        check_multiple(&f(k), v, g.command_period_s, &f("command_period_s"))?;
+    // A derived period is flown as the nearest whole number of command periods.
+    let periods = [
+        ("desired_bank_period_s", g.desired_bank_period_s),
+        ("phase_check_period_s", Auto::Value(g.phase_check_period_s)),
+    ];
+    for (k, v) in periods {
+        if let Auto::Value(x) = v {
+            check_multiple(&f(k), x, g.command_period_s, &f("command_period_s"))?;
+        }
     }
     Ok(())
 }

@@ -262,13 +262,13 @@ impl Coaster<'_> {
         let n = coasting.len().min(self.k);
         // Idle slots coast a benign far orbit; their result is not read.
         let col = |f: fn(&Coasting<T>) -> [f64; 3], idle: [f64; 3]| {
-            let c: [[f64; 3]; LANES] =
-                std::array::from_fn(|i| if i < n { f(&coasting[i]) } else { idle });
-            V3::new(
-                F64v::new(c.map(|x| x[0])),
-                F64v::new(c.map(|x| x[1])),
-                F64v::new(c.map(|x| x[2])),
-            )
+            V3::from_lanes(std::array::from_fn(|i| {
+                if i < n {
+                    f(&coasting[i])
+                } else {
+                    idle
+                }
+            }))
         };
         let r = col(|c| c.r, [1.0e5, 0.0, 0.0]);
         let v = col(|c| c.v, [0.0, 0.6, 0.0]);
