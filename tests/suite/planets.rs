@@ -57,7 +57,10 @@ fn validation_venus_atmosphere_is_the_venus_gram_table() {
 /// estimate follows it without the 10 s lag of the former 0.1); again with the tabulated
 /// density as vector arithmetic (changes at rounding level, within 1e-14: Neptune's apoapsis
 /// moved 1.7 m, Uranus's 50 km, inside its FNPAG corrector's 400 km miss tolerance; the
-/// other references' pins held).
+/// other references' pins held); again when FNPAG stopped re-solving at 1 Hz a search left
+/// bracketed against a no-exit cliff (its phase-2 corrections late in the pass: Neptune's
+/// apoapsis moved 62 km, Uranus's 80 km, inside the corrector's 400 km miss tolerance; peak
+/// heat flux and g unchanged, the other references' pins held).
 fn reference_case(name: &str, text: &str, pinned: (f64, f64, f64)) {
     let s = parse_with_overrides(Some(text), &[]).unwrap();
     let out = run(&s, false).summary;
@@ -137,7 +140,7 @@ fn regression_uranus_reference_case_captures_with_fnpag() {
     reference_case(
         "Uranus",
         URANUS,
-        (499825.0604816623, 786.8880934513304, 5.958601985317905),
+        (499745.4940221341, 786.8880934513304, 5.958601985317905),
     );
 }
 
@@ -146,7 +149,7 @@ fn regression_neptune_reference_case_captures_with_fnpag() {
     reference_case(
         "Neptune",
         NEPTUNE,
-        (430074.7704984889, 1343.0238313197347, 7.516389270505594),
+        (430136.43425764947, 1343.0238313197347, 7.516389270505594),
     );
 }
 

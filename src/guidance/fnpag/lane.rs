@@ -119,9 +119,17 @@ pub struct FnpagLane {
     via: Via,
     pending: Pending,
     /// When the corrector last re-solved (None: not yet), and whether that solve ended
-    /// outside the miss tolerance (then the next cycle re-solves, as at 1 Hz).
+    /// outside the miss tolerance without bracketing the root (then the next cycle
+    /// re-solves, as at 1 Hz).
     last_solve_s: Option<f64>,
     unconverged: bool,
+    /// The last solve ran out of predictions with the root bracketed against a clipped end
+    /// (a cliff: no exit on one side): its answer is the bracket's exit side, and re-solving
+    /// at 1 Hz does not narrow it (on the default's phase-2 cliff, exit at 1,000-1,700 km
+    /// against no exit within 0.002 of cos(sigma_d), the cliff moves 0.002-0.005 a second
+    /// with the density estimate), so the next solve waits for its period; the 1 Hz cycles
+    /// between still decide on a reversal ([`Self::lateral_request`]).
+    open_bracket: bool,
     /// The corrector's period now, s: doubles after each solve its first prediction
     /// already met (up to `max_corrector_period_s`), back to `corrector_period_s` after
     /// any other.
@@ -189,6 +197,7 @@ impl FnpagLane {
             reverse_next: false,
             last_solve_s: None,
             unconverged: false,
+            open_bracket: false,
             period_s: p.corrector_period_s,
             mirror: None,
             held: None,
@@ -287,7 +296,8 @@ impl FnpagLane {
                     self.switch_slope = rs.slope().or(self.switch_slope);
                     self.switch_probe_s = rs.bracket_width().or(self.switch_probe_s);
                     self.switch_clip_step = rs.clipped_step();
-                    self.unconverged = rs.unfinished();
+                    self.open_bracket = rs.unfinished() && rs.on_a_cliff();
+                    self.unconverged = rs.unfinished() && !self.open_bracket;
                 }
                 self.switch_time_s = Some(t);
                 self.pending = Pending::None;
@@ -341,7 +351,8 @@ impl FnpagLane {
                     self.bank_slope = rs.slope().or(self.bank_slope);
                     self.bank_probe = rs.bracket_width().or(self.bank_probe);
                     self.bank_clip_step = rs.clipped_step();
-                    self.unconverged = rs.unfinished();
+                    self.open_bracket = rs.unfinished() && rs.on_a_cliff();
+                    self.unconverged = rs.unfinished() && !self.open_bracket;
                     self.period_s = if rs.met_at_first() {
                         (2.0 * self.period_s).min(self.p.max_corrector_period_s)
                     } else {
@@ -406,6 +417,23 @@ impl FnpagLane {
             profile,
             model: self.est.model(),
         })
+    }
+
+    /// A cycle between solves while the last one left its bracket open: in predictive
+    /// lateral mode the reversal decision still runs at 1 Hz (the command flown, then its
+    /// mirror when needed, as a solving cycle's first predictions: the decision's cadence
+    /// is what keeps the plane), without the solve.
+    fn lateral_request(&mut self, nav: &Nav) -> Request {
+        if !self.open_bracket || self.p.lateral_mode != LateralMode::Predictive {
+            return Request::Done;
+        }
+        self.mirror = Some(self.mirror_request(nav));
+        self.pending = Pending::None;
+        match (self.phase, self.switch_time_s) {
+            (Phase::Two, _) => self.bank_profile(self.cos_d),
+            (_, Some(t)) if t.is_finite() => self.switch_profile(nav, t),
+            _ => self.request(BankProfile::constant(self.bank_sign * self.p.sigma0_rad)),
+        }
     }
 
     /// Predictive lateral logic (after Zucchelli & Mooij's predictive lateral guidance):
@@ -589,7 +617,7 @@ impl LaneGuidance for FnpagLane {
             .last_solve_s
             .is_none_or(|t| nav.t_s - t >= self.solve_period_s(nav) - half);
         if !(due || switched || reverse || self.unconverged) {
-            return Request::Done;
+            return self.lateral_request(nav);
         }
         self.last_solve_s = Some(nav.t_s);
         if self.p.lateral_mode == LateralMode::Predictive {

@@ -181,6 +181,16 @@ impl RootSearch {
         self.clamp(if p.f > 0.0 { p.x - step } else { p.x + step })
     }
 
+    /// Both ends of a sign change are known (the answer lies within the bracket).
+    pub fn bracketed(&self) -> bool {
+        self.lo.is_some() && self.hi.is_some()
+    }
+
+    /// Bracketed against a clipped end (a cliff: no exit or a hyperbola on one side).
+    pub fn on_a_cliff(&self) -> bool {
+        matches!((self.lo, self.hi), (Some(l), Some(h)) if l.clipped || h.clipped)
+    }
+
     /// The search stopped before reaching the tolerance with a root still possible in the
     /// bracket (out of iterations or steps): worth continuing next cycle. A saturated search
     /// (no root in the bracket) or a converged one is not.
@@ -290,6 +300,25 @@ mod tests {
             clip_bound: -2.0,
             carried_step: None,
         }
+    }
+
+    /// Out of iterations after a sign change: unfinished and bracketed (f(x) = x - 10 from
+    /// x0 = 0 with the warm slope 0.5: Newton to 20 overshoots, +10); before one: not. On a
+    /// cliff only when an end is clipped.
+    #[test]
+    fn a_sign_change_brackets_the_search() {
+        let mut sp = spec(2);
+        sp.warm_slope = Some(0.5);
+        let (mut rs, _) = RootSearch::new(0.0, sp);
+        assert_eq!(rs.feed(-10.0), Step::Predict(20.0));
+        assert!(!rs.bracketed());
+        assert!(matches!(rs.feed(10.0), Step::Done(_)));
+        assert!(rs.bracketed() && rs.unfinished() && !rs.on_a_cliff());
+        // The same with no exit at 0 (clipped): a bracket against a cliff.
+        let (mut rs, _) = RootSearch::new(0.0, sp);
+        assert!(matches!(rs.feed(f64::NAN), Step::Predict(_)));
+        assert!(matches!(rs.feed(10.0), Step::Done(_)));
+        assert!(rs.bracketed() && rs.on_a_cliff());
     }
 
     /// A search out of iterations is unfinished; a converged or saturated one is not.
