@@ -86,6 +86,23 @@ pub fn moving(s: BankState, target: F64v) -> F64v {
         | s.rate_rad_s.simd_ne(F64v::ZERO)
 }
 
+/// The signed angle from `bank` to `target` the way each lane's `via` code goes round, rad.
+#[inline(always)]
+pub fn remaining_rad(bank: F64v, target: F64v, via: F64v) -> F64v {
+    let shortest = wrap_pi(target - bank);
+    // Through lift up: the plain difference of two angles in [-pi, pi) never crosses +-pi;
+    // through lift down: that of two angles in [0, 2 pi) never crosses 0.
+    let tau = F64v::splat(std::f64::consts::TAU);
+    let up = wrap_pi(target) - bank;
+    let to_2pi = |x: F64v| {
+        let w = wrap_pi(x);
+        w.simd_lt(F64v::ZERO).select(w + tau, w)
+    };
+    let down = to_2pi(target) - to_2pi(bank);
+    via.simd_eq(F64v::ONE)
+        .select(up, via.simd_eq(F64v::splat(2.0)).select(down, shortest))
+}
+
 /// Advance every lane by `dt` towards `target`; returns the new state and the bank at
 /// mid-step.
 #[inline(always)]
@@ -100,19 +117,7 @@ pub fn slew(s: BankState, target: F64v, via: F64v, dt: F64v, lim: BankLimits) ->
             t,
         );
     }
-    let shortest = wrap_pi(target - s.bank_rad);
-    // Through lift up: the plain difference of two angles in [-pi, pi) never crosses +-pi;
-    // through lift down: that of two angles in [0, 2 pi) never crosses 0.
-    let tau = F64v::splat(std::f64::consts::TAU);
-    let up = wrap_pi(target) - s.bank_rad;
-    let to_2pi = |x: F64v| {
-        let w = wrap_pi(x);
-        w.simd_lt(F64v::ZERO).select(w + tau, w)
-    };
-    let down = to_2pi(target) - to_2pi(s.bank_rad);
-    let err = via
-        .simd_eq(F64v::ONE)
-        .select(up, via.simd_eq(F64v::splat(2.0)).select(down, shortest));
+    let err = remaining_rad(s.bank_rad, target, via);
     let big = F64v::splat(f64::MAX);
     let r_max = if lim.max_rate_rad_s > 0.0 {
         F64v::splat(lim.max_rate_rad_s)

@@ -109,12 +109,32 @@ pub fn solution<A: DensityModel>(
     p: &LaneParams,
     h: F64v,
 ) -> (State, Stages) {
-    let k2 = dy.derivative(&combine(y, h, &[(A21, k1)]), p);
-    let k3 = dy.derivative(&combine(y, h, &[(A31, k1), (A32, &k2)]), p);
-    let k4 = dy.derivative(&combine(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]), p);
+    solution_staged(dy, y, k1, |_| *p, h)
+}
+
+/// Stage times of k2..k6 as fractions of the step (k7 is at its end, as k6).
+pub const STAGE_FRACTIONS: [f64; 5] = [1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0];
+
+/// [`solution`] with the parameters of each stage k2..k6 (`params(i)`, at the fraction
+/// `STAGE_FRACTIONS[i]` of the step): a bank that slews within the step is flown at each
+/// stage's time (the equations are autonomous in everything else).
+#[inline(always)]
+pub fn solution_staged<A: DensityModel>(
+    dy: &Dynamics<'_, A>,
+    y: &State,
+    k1: &Derivative,
+    params: impl Fn(usize) -> LaneParams,
+    h: F64v,
+) -> (State, Stages) {
+    let k2 = dy.derivative(&combine(y, h, &[(A21, k1)]), &params(0));
+    let k3 = dy.derivative(&combine(y, h, &[(A31, k1), (A32, &k2)]), &params(1));
+    let k4 = dy.derivative(
+        &combine(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]),
+        &params(2),
+    );
     let k5 = dy.derivative(
         &combine(y, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
-        p,
+        &params(3),
     );
     let k6 = dy.derivative(
         &combine(
@@ -122,7 +142,7 @@ pub fn solution<A: DensityModel>(
             h,
             &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
         ),
-        p,
+        &params(4),
     );
     let y5 = combine(
         y,
@@ -180,8 +200,21 @@ pub fn step<A: DensityModel>(
     p: &LaneParams,
     h: F64v,
 ) -> (State, F64v, F64v, Derivative) {
-    let (y5, stages) = solution(dy, y, k1, p, h);
-    let k7 = dy.derivative(&y5, p);
+    step_staged(dy, y, k1, |_| *p, h)
+}
+
+/// [`step`] with the parameters of each stage k2..k6 as in [`solution_staged`]; k7 flies
+/// the last stage's (the step's end).
+#[inline(always)]
+pub fn step_staged<A: DensityModel>(
+    dy: &Dynamics<'_, A>,
+    y: &State,
+    k1: &Derivative,
+    params: impl Fn(usize) -> LaneParams,
+    h: F64v,
+) -> (State, F64v, F64v, Derivative) {
+    let (y5, stages) = solution_staged(dy, y, k1, &params, h);
+    let k7 = dy.derivative(&y5, &params(4));
     let e = error(h, k1, &stages, &k7);
     (y5, max_abs(e.r), max_abs(e.v), k7)
 }

@@ -106,6 +106,7 @@ impl UserKeys {
                 }
             }
         }
+        self.check_actuator_steps(s, layered)?;
         let fpa = s.entry.flight_path_angle_deg;
         let entry = s.atmosphere.enabled && self.has("entry.flight_path_angle_deg");
         if entry && fpa > SHALLOWEST_ENTRY_FPA_DEG && fpa < 0.0 {
@@ -138,6 +139,45 @@ impl UserKeys {
 impl UserKeys {
     /// A key of `[guidance.<law>]` the user set to a value of their own while that law does
     /// not fly.
+    /// A law predictor's `actuator_step_s` caps its steps while a slew is held at its
+    /// mid-step bank: it has no effect with an ideal actuator (no slew), nor in an adaptive
+    /// predictor with a rate limit alone (the slew flown exactly, `guidance/predictor/step.rs`).
+    fn check_actuator_steps(
+        &self,
+        s: &Scenario,
+        layered: &toml::Table,
+    ) -> Result<(), ScenarioError> {
+        let v = &s.vehicle;
+        let ideal = v.max_bank_rate_deg_s <= 0.0 && v.max_bank_accel_deg_s2 <= 0.0;
+        let rate_only = v.max_bank_rate_deg_s > 0.0 && v.max_bank_accel_deg_s2 <= 0.0;
+        for (law, table) in &s.guidance.laws {
+            let key = format!("guidance.{law}.predictor.actuator_step_s");
+            let rest = ["predictor", "actuator_step_s"];
+            let default = layered
+                .get("guidance")
+                .and_then(|g| g.get(law.as_str()))
+                .and_then(|t| lookup(t, &rest));
+            if !self.has(&key) || lookup(table, &rest) == default {
+                continue;
+            }
+            let adaptive = lookup(table, &["predictor", "tolerance_km_s"])
+                .and_then(|x| x.as_float().or(x.as_integer().map(|i| i as f64)))
+                .is_some_and(|tol| tol > 0.0);
+            let why = if ideal {
+                "an ideal actuator (vehicle.max_bank_rate_deg_s = 0 and vehicle.max_bank_accel_deg_s2 = 0: the bank never slews)"
+            } else if adaptive && rate_only {
+                "an adaptive predictor and a rate limit alone (the slew is flown exactly within each step; the cap applies with vehicle.max_bank_accel_deg_s2 > 0)"
+            } else {
+                continue;
+            };
+            return Err(ScenarioError::Type {
+                field: key,
+                message: format!("has no effect with {why}"),
+            });
+        }
+        Ok(())
+    }
+
     fn check_law_keys(
         &self,
         s: &Scenario,

@@ -353,6 +353,40 @@ fn cli_inputs_that_cannot_take_effect_or_look_wrong_are_refused() {
         e.contains("sim.adaptive_tolerance_km_s: has no effect with sim.integrator = \"rk4\""),
         "{e}"
     );
+    // A predictor's slew step cap where nothing slews (the default's ideal actuator), and
+    // in FNPAG's adaptive predictor under a rate limit alone (the slew flown exactly); with
+    // an acceleration limit it takes effect.
+    let e = err(&[
+        "simulate",
+        "--set",
+        "guidance.predguid.predictor.actuator_step_s=1",
+    ]);
+    assert!(
+        e.contains(
+            "guidance.predguid.predictor.actuator_step_s: has no effect with an ideal actuator"
+        ),
+        "{e}"
+    );
+    let fnpag_cap = [
+        "scenario",
+        "--set",
+        "guidance.mode=fnpag",
+        "--set",
+        "vehicle.max_bank_rate_deg_s=15",
+        "--set",
+        "guidance.fnpag.predictor.actuator_step_s=1",
+    ];
+    let e = err(&fnpag_cap);
+    assert!(
+        e.contains("has no effect with an adaptive predictor and a rate limit alone"),
+        "{e}"
+    );
+    let with_accel = [
+        &fnpag_cap[..],
+        &["--set", "vehicle.max_bank_accel_deg_s2=10"],
+    ]
+    .concat();
+    assert!(bin().args(&with_accel).output().unwrap().status.success());
     for cmd in [
         &["simulate"][..],
         &[

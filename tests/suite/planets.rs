@@ -60,7 +60,11 @@ fn validation_venus_atmosphere_is_the_venus_gram_table() {
 /// other references' pins held); again when FNPAG stopped re-solving at 1 Hz a search left
 /// bracketed against a no-exit cliff (its phase-2 corrections late in the pass: Neptune's
 /// apoapsis moved 62 km, Uranus's 80 km, inside the corrector's 400 km miss tolerance; peak
-/// heat flux and g unchanged, the other references' pins held).
+/// heat flux and g unchanged, the other references' pins held); again when the adaptive
+/// predictor began to fly a rate-limited slew exactly (FNPAG's five: apoapses moved 0.45 km
+/// at Earth, 1.0 km at Venus, 1.9 km at Titan, 26 km at Uranus and 108 km at Neptune, each
+/// inside its corrector's miss tolerance (about 1.5, 2, 5, 440 and 400 km); peak heat flux and
+/// g within 3e-6 relative).
 fn reference_case(name: &str, text: &str, pinned: (f64, f64, f64)) {
     let s = parse_with_overrides(Some(text), &[]).unwrap();
     let out = run(&s, false).summary;
@@ -96,7 +100,7 @@ fn regression_venus_reference_case_captures_with_fnpag() {
     reference_case(
         "Venus",
         VENUS,
-        (2001.7162319573372, 205.67294648791628, 5.269554536924535),
+        (2000.7075916532194, 205.67291924233083, 5.269549553085754),
     );
 }
 
@@ -118,7 +122,7 @@ fn regression_earth_reference_case_captures_with_fnpag() {
     reference_case(
         "Earth",
         EARTH,
-        (499.0357694670556, 115.12113739257221, 1.7064722113566289),
+        (499.49052055168613, 115.12113739257221, 1.7064722113566289),
     );
 }
 
@@ -131,7 +135,7 @@ fn regression_titan_reference_case_captures_with_fnpag() {
     reference_case(
         "Titan",
         TITAN,
-        (1699.983157698146, 33.425958320819355, 2.3158356562384634),
+        (1701.8380301510897, 33.42595833409152, 2.315835868812212),
     );
 }
 
@@ -140,7 +144,7 @@ fn regression_uranus_reference_case_captures_with_fnpag() {
     reference_case(
         "Uranus",
         URANUS,
-        (499745.4940221341, 786.8880934513304, 5.958601985317905),
+        (499771.25160864624, 786.8878315697916, 5.95858539188424),
     );
 }
 
@@ -149,7 +153,7 @@ fn regression_neptune_reference_case_captures_with_fnpag() {
     reference_case(
         "Neptune",
         NEPTUNE,
-        (430136.43425764947, 1343.0238313197347, 7.516389270505594),
+        (430028.4988963068, 1343.0238313197347, 7.516389270505594),
     );
 }
 

@@ -325,6 +325,9 @@ fn validation_predictor_matches_a_fine_fixed_step_fnpag() {
     // 0.15 km: a difference of model, not of step, left open (docs/guidance.md). The bound
     // is then the one the corrector needs: half its accepted miss (miss_tolerance_km, 2 km
     // for the thesis band); above 2,000 km the relative bound of the last re-pin, 6e-4.
+    // With the 15 deg/s slew flown exactly within each adaptive step (no 0.5 s cap; the
+    // reference holds its 0.5 s steps' mid-step bank): 0.78 km, 5.5e-4, in 1.6 % of the
+    // reference's lane-steps.
     check_law("fnpag", 1.0, 6e-4);
 }
 

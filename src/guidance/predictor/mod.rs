@@ -11,9 +11,11 @@
 //!   only removes energy), or the prediction outlasting `max_time_s`.
 //!
 //! The bank follows the profile through the actuator model ([`aerocap_kernels::actuator`]),
-//! so a prediction carries the rate-limited reversal its law is about to command. A step that
-//! would cross a profile switch is shortened to end on it, so the apoapsis is a continuous
-//! function of the switch time.
+//! so a prediction carries the rate-limited reversal its law is about to command (held at
+//! its mid-step bank with the step capped, or, in the adaptive predictor under a rate limit
+//! alone, flown exactly: the bank at each stage's time, the step cut where the slew ends). A
+//! step that would cross a profile switch is shortened to end on it, so the apoapsis is a
+//! continuous function of the switch time.
 //!
 //! [`serve`] packs requests from any number of lanes into full SIMD vectors: a vector slot
 //! that finishes is refilled at once from the queue (or with the follow-up its lane asks for).

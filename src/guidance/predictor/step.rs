@@ -2,8 +2,8 @@
 
 use super::lanes::Lanes;
 use super::table::{Adaptive, PredictorSettings};
-use aerocap_kernels::actuator::{moving, slew, BankLimits, BankState};
-use aerocap_kernels::{rk4, rk45, DensityModel, Dynamics, F64v, State, V3};
+use aerocap_kernels::actuator::{moving, remaining_rad, slew, BankLimits, BankState};
+use aerocap_kernels::{rk4, rk45, DensityModel, Dynamics, F64v, LaneParams, State, V3};
 
 /// One attempted step of every slot.
 pub(super) struct Advanced {
@@ -33,7 +33,17 @@ pub(super) fn advance<A: DensityModel>(
     };
     let before = v.t.simd_lt(v.switch);
     let target = before.select(v.first, v.second);
-    if !ideal {
+    // The adaptive predictor flies a rate-limited slew exactly (`SlewStages`): no step cap,
+    // the step cut where the slew ends. Otherwise the bank is held at its mid-step value
+    // while it moves, the step capped.
+    let exact = settings.adaptive.is_some() && exact_slew(limits);
+    let remaining = remaining_rad(v.act.bank_rad, target, v.via);
+    let mut slew_ends = F64v::ZERO;
+    if exact {
+        let t_end = remaining.abs() / F64v::splat(limits.max_rate_rad_s);
+        slew_ends = t_end.simd_lt(h) & t_end.simd_ge(F64v::splat(rk45::MIN_STEP_S));
+        h = slew_ends.select(t_end, h);
+    } else if !ideal {
         let moving = moving(v.act, target);
         h = moving.select(h.min(F64v::splat(settings.actuator_step_s)), h);
     }
@@ -42,15 +52,22 @@ pub(super) fn advance<A: DensityModel>(
     let cut = to_switch.simd_gt(F64v::ZERO) & to_switch.simd_lt(h);
     let h = cut.select(to_switch, h);
     let mut act1 = v.act;
+    let mut stages = None;
     if ideal {
         v.p.cos_bank = before.select(v.first_cs.0, v.second_cs.0);
         v.p.sin_bank = before.select(v.first_cs.1, v.second_cs.1);
     } else {
         let (act, mid) = slew(v.act, target, v.via, h, limits);
         act1 = act;
-        let (s, c) = mid.sin_cos();
-        v.p.cos_bank = c;
-        v.p.sin_bank = s;
+        if exact {
+            let slew = SlewStages::new(v.act.bank_rad, act.bank_rad, remaining, h, limits);
+            (v.p.cos_bank, v.p.sin_bank) = slew.start;
+            stages = Some(slew.stages);
+        } else {
+            let (s, c) = mid.sin_cos();
+            v.p.cos_bank = c;
+            v.p.sin_bank = s;
+        }
     }
     let t1 = cut.select(v.switch, v.t + h);
     let (y1, accepted) = match settings.adaptive {
@@ -58,7 +75,7 @@ pub(super) fn advance<A: DensityModel>(
             rk4::step(dy, &v.y, &v.p, h),
             F64v::splat(f64::from_bits(u64::MAX)),
         ),
-        Some(a) => dormand_prince(dy, v, active, cut, h, a),
+        Some(a) => dormand_prince(dy, v, active, cut | slew_ends, h, a, stages),
     };
     v.act = BankState {
         bank_rad: (accepted & active).select(act1.bank_rad, v.act.bank_rad),
@@ -71,8 +88,50 @@ pub(super) fn advance<A: DensityModel>(
     }
 }
 
+/// A rate limit without an acceleration limit: the slew is linear in time, flown exactly.
+fn exact_slew(limits: BankLimits) -> bool {
+    limits.max_rate_rad_s > 0.0 && limits.max_accel_rad_s2 <= 0.0
+}
+
+/// (cos, sin) of the bank at the step's start and at the stages k2..k6 of a Dormand-Prince
+/// step (`rk45::STAGE_FRACTIONS`; the last, the step's end, also k7's): the bank moves from
+/// `start_rad` at the rate limit towards the command `remaining_rad` away, and stops on it.
+struct SlewStages {
+    start: (F64v, F64v),
+    stages: [(F64v, F64v); 5],
+}
+
+impl SlewStages {
+    fn new(
+        start_rad: F64v,
+        end_rad: F64v,
+        remaining_rad: F64v,
+        h: F64v,
+        limits: BankLimits,
+    ) -> Self {
+        let cs = |b: F64v| {
+            let (s, c) = b.sin_cos();
+            (c, s)
+        };
+        let rate = F64v::splat(limits.max_rate_rad_s).flip_signs(remaining_rad);
+        let reach = remaining_rad.abs();
+        let at = |f: f64| {
+            let moved = (rate * h * F64v::splat(f)).max(-reach).min(reach);
+            cs(start_rad + moved)
+        };
+        let f = rk45::STAGE_FRACTIONS;
+        // The end as the actuator leaves it (its bits are the next step's start: the
+        // stored k7 serves as that step's k1).
+        Self {
+            start: cs(start_rad),
+            stages: [at(f[0]), at(f[1]), at(f[2]), at(f[3]), cs(end_rad)],
+        }
+    }
+}
+
 /// One Dormand-Prince 5(4) attempt of every slot: the fifth-order state and the accepted
 /// lanes; the next step size and the first stage for the next attempt are stored in `v`.
+/// `stages`: the banks of a slew flown exactly (else every stage flies `v.p`'s).
 fn dormand_prince<A: DensityModel>(
     dy: &Dynamics<'_, A>,
     v: &mut Lanes,
@@ -80,6 +139,7 @@ fn dormand_prince<A: DensityModel>(
     cut: F64v,
     h: F64v,
     a: Adaptive,
+    stages: Option<[(F64v, F64v); 5]>,
 ) -> (State, F64v) {
     // The stored first stage where it is the derivative this step would compute
     // (same state, same bank bits): the same result, one evaluation fewer.
@@ -89,15 +149,30 @@ fn dormand_prince<A: DensityModel>(
     } else {
         v.k
     };
-    let (y5, er, ev, k7) = rk45::step(dy, &v.y, &k1, &v.p, h);
+    let (y5, er, ev, k7, end) = match stages {
+        None => {
+            let (y5, er, ev, k7) = rk45::step(dy, &v.y, &k1, &v.p, h);
+            (y5, er, ev, k7, (v.p.cos_bank, v.p.sin_bank))
+        }
+        Some(b) => {
+            let p = v.p;
+            let at = |i: usize| LaneParams {
+                cos_bank: b[i].0,
+                sin_bank: b[i].1,
+                ..p
+            };
+            let (y5, er, ev, k7) = rk45::step_staged(dy, &v.y, &k1, at, h);
+            (y5, er, ev, k7, b[4])
+        }
+    };
     let (ok, next) = rk45::control(h, er, ev, a.tolerance());
     // After an accepted cut step the next one starts from the step size the control
     // wanted before the cut.
     let grown = (cut & ok).select(v.h.max(next), next);
     v.h = active.select(grown, v.h);
     v.k = State::select(ok, &k7, &k1);
-    v.k_cos = v.p.cos_bank;
-    v.k_sin = v.p.sin_bank;
+    v.k_cos = ok.select(end.0, v.p.cos_bank);
+    v.k_sin = ok.select(end.1, v.p.sin_bank);
     v.k_valid = active;
     (y5, ok)
 }
@@ -117,4 +192,50 @@ pub(super) fn exit_orbit(r: V3, v: V3, mu: F64v, radius: F64v) -> (F64v, F64v, V
     let rp = hh / (mu * (F64v::ONE + e)) - radius;
     let n = hv.scale(F64v::ONE / hh.sqrt().max(F64v::splat(1e-300)));
     (ra, rp, n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use aerocap_kernels::actuator::Via;
+
+    /// A slew at 15 deg/s from 10 deg towards 40 deg over a 1.5 s step: each stage's bank is
+    /// the start plus the rate times its time (10 + 15 c 1.5 deg), stopped at the command;
+    /// the end is the actuator's own end (the same bits as its state).
+    #[test]
+    fn slew_stages_fly_the_bank_at_each_stage_time() {
+        let lim = BankLimits {
+            max_rate_rad_s: 15f64.to_radians(),
+            max_accel_rad_s2: 0.0,
+        };
+        let start = F64v::splat(10f64.to_radians());
+        let target = F64v::splat(40f64.to_radians());
+        let h = F64v::splat(1.5);
+        let via = F64v::splat(Via::Shorter.code());
+        let remaining = remaining_rad(start, target, via);
+        let state = BankState {
+            bank_rad: start,
+            rate_rad_s: F64v::ZERO,
+        };
+        let (end, _) = slew(state, target, via, h, lim);
+        let st = SlewStages::new(start, end.bank_rad, remaining, h, lim);
+        for (i, f) in rk45::STAGE_FRACTIONS.iter().enumerate() {
+            let bank_deg = (10.0 + 15.0 * f * 1.5f64).min(40.0);
+            let (c, s) = st.stages[i];
+            let got = s.to_array()[0].atan2(c.to_array()[0]).to_degrees();
+            assert!(
+                (got - bank_deg).abs() < 1e-12,
+                "stage {i}: {got} vs {bank_deg}"
+            );
+        }
+        assert_eq!(
+            st.stages[4].0.to_array(),
+            end.bank_rad.sin_cos().1.to_array()
+        );
+        // Two seconds of a 30 deg move: the last stages stop on the command.
+        let st = SlewStages::new(start, target, remaining, F64v::splat(2.5), lim);
+        let (c, s) = st.stages[3];
+        let got = s.to_array()[0].atan2(c.to_array()[0]).to_degrees();
+        assert!((got - 40.0).abs() < 1e-12, "{got}");
+    }
 }

@@ -15,7 +15,8 @@ pub struct PredictorSettings {
     pub step_s: f64,
     pub max_time_s: f64,
     /// Step cap while the actuator moves, s (the bank is held at its mid-step value, so a
-    /// reversal needs the truth's resolution).
+    /// reversal needs the truth's resolution). Not read by an adaptive predictor under a
+    /// rate limit alone, which flies the slew exactly (`step::advance`).
     pub actuator_step_s: f64,
     /// A prediction descending through this altitude ends as a crash, km.
     pub floor_altitude_km: f64,
