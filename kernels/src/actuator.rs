@@ -56,6 +56,10 @@ impl BankLimits {
     pub fn is_ideal(&self) -> bool {
         self.max_rate_rad_s <= 0.0 && self.max_accel_rad_s2 <= 0.0
     }
+    /// A rate limit without an acceleration limit: a slew is linear in time.
+    pub fn is_rate_only(&self) -> bool {
+        self.max_rate_rad_s > 0.0 && self.max_accel_rad_s2 <= 0.0
+    }
 }
 
 /// Four lanes of actuator state.

@@ -334,6 +334,16 @@ pub struct Vehicle {
     pub max_bank_accel_deg_s2: f64,
 }
 
+impl Vehicle {
+    /// The actuator limits in the kernels' units.
+    pub fn bank_limits(&self) -> aerocap_kernels::actuator::BankLimits {
+        aerocap_kernels::actuator::BankLimits {
+            max_rate_rad_s: self.max_bank_rate_deg_s.to_radians(),
+            max_accel_rad_s2: self.max_bank_accel_deg_s2.to_radians(),
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum HeatingKind {

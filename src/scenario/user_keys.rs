@@ -137,8 +137,6 @@ impl UserKeys {
 }
 
 impl UserKeys {
-    /// A key of `[guidance.<law>]` the user set to a value of their own while that law does
-    /// not fly.
     /// A law predictor's `actuator_step_s` caps its steps while a slew is held at its
     /// mid-step bank: it has no effect with an ideal actuator (no slew), nor in an adaptive
     /// predictor with a rate limit alone (the slew flown exactly, `guidance/predictor/step.rs`).
@@ -147,9 +145,8 @@ impl UserKeys {
         s: &Scenario,
         layered: &toml::Table,
     ) -> Result<(), ScenarioError> {
-        let v = &s.vehicle;
-        let ideal = v.max_bank_rate_deg_s <= 0.0 && v.max_bank_accel_deg_s2 <= 0.0;
-        let rate_only = v.max_bank_rate_deg_s > 0.0 && v.max_bank_accel_deg_s2 <= 0.0;
+        let limits = s.vehicle.bank_limits();
+        let (ideal, rate_only) = (limits.is_ideal(), limits.is_rate_only());
         for (law, table) in &s.guidance.laws {
             let key = format!("guidance.{law}.predictor.actuator_step_s");
             let rest = ["predictor", "actuator_step_s"];
@@ -178,6 +175,8 @@ impl UserKeys {
         Ok(())
     }
 
+    /// A key of `[guidance.<law>]` the user set to a value of their own while that law does
+    /// not fly.
     fn check_law_keys(
         &self,
         s: &Scenario,

@@ -24,9 +24,7 @@ pub use load::{
 use crate::engine::{AdaptiveTruth, RunConfig, TargetPlane, TruthIntegrator};
 use crate::guidance::predictor::POSITION_PER_VELOCITY_TOLERANCE_S;
 use crate::scenario::{AtmosphereKind, HeatingKind, IntegratorKind, Scenario, TargetPlaneKind};
-use aerocap_kernels::{
-    AtmosphereModel, BankLimits, HeatingModel, Planet, TabulatedAtmosphere, WindTable,
-};
+use aerocap_kernels::{AtmosphereModel, HeatingModel, Planet, TabulatedAtmosphere, WindTable};
 use catalog::{cospar_thesis, read_table_text};
 
 /// The run configuration of a scenario, its law built with the derived constants.
@@ -115,10 +113,7 @@ pub(crate) fn open_loop_config(s: &Scenario) -> Result<RunConfig, SetupError> {
         guidance: None,
         derived: None,
         predictor_coast_steps: aerocap_kernels::coast::PREDICTOR_COAST_STEPS,
-        actuator: BankLimits {
-            max_rate_rad_s: s.vehicle.max_bank_rate_deg_s.to_radians(),
-            max_accel_rad_s2: s.vehicle.max_bank_accel_deg_s2.to_radians(),
-        },
+        actuator: s.vehicle.bank_limits(),
         planet,
         atmosphere,
         atmosphere_enabled: s.atmosphere.enabled,

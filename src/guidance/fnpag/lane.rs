@@ -395,11 +395,10 @@ impl FnpagLane {
         }
     }
 
-    /// The command of this phase flown with the other sign to exit (through the reversal):
-    /// one extra prediction per cycle in predictive lateral mode.
-    fn mirror_request(&self, nav: &Nav) -> Request {
-        let s = -self.bank_sign;
-        let mut profile = match (self.phase, self.switch_time_s) {
+    /// The command of this phase held to exit with the sign `s` (phase 2: its bank; phase 1:
+    /// sigma0, then sigma_d from the planned switch).
+    fn held_profile(&self, nav: &Nav, s: f64) -> BankProfile {
+        match (self.phase, self.switch_time_s) {
             (Phase::Two, _) => BankProfile::constant(s * self.current_magnitude_rad()),
             (_, Some(t)) if t.is_finite() => BankProfile::two_phase(
                 s * self.p.sigma0_rad,
@@ -407,7 +406,13 @@ impl FnpagLane {
                 s * self.sigma_d_rad,
             ),
             _ => BankProfile::constant(s * self.p.sigma0_rad),
-        };
+        }
+    }
+
+    /// The command of this phase flown with the other sign to exit (through the reversal):
+    /// one extra prediction per cycle in predictive lateral mode.
+    fn mirror_request(&self, nav: &Nav) -> Request {
+        let mut profile = self.held_profile(nav, -self.bank_sign);
         // Through lift up: the question is the final plane, and the lift-down way round from
         // a phase-2 bank near 100 deg at 15 deg/s often predicts no exit at all (the phase-2
         // re-solve that would follow is not part of the mirror), which left the logic blind
@@ -429,11 +434,7 @@ impl FnpagLane {
         }
         self.mirror = Some(self.mirror_request(nav));
         self.pending = Pending::None;
-        match (self.phase, self.switch_time_s) {
-            (Phase::Two, _) => self.bank_profile(self.cos_d),
-            (_, Some(t)) if t.is_finite() => self.switch_profile(nav, t),
-            _ => self.request(BankProfile::constant(self.bank_sign * self.p.sigma0_rad)),
-        }
+        self.request(self.held_profile(nav, self.bank_sign))
     }
 
     /// Predictive lateral logic (after Zucchelli & Mooij's predictive lateral guidance):

@@ -36,10 +36,11 @@ pub(super) fn advance<A: DensityModel>(
     // The adaptive predictor flies a rate-limited slew exactly (`SlewStages`): no step cap,
     // the step cut where the slew ends. Otherwise the bank is held at its mid-step value
     // while it moves, the step capped.
-    let exact = settings.adaptive.is_some() && exact_slew(limits);
-    let remaining = remaining_rad(v.act.bank_rad, target, v.via);
+    let exact = settings.adaptive.is_some() && limits.is_rate_only();
+    let mut remaining = F64v::ZERO;
     let mut slew_ends = F64v::ZERO;
     if exact {
+        remaining = remaining_rad(v.act.bank_rad, target, v.via);
         let t_end = remaining.abs() / F64v::splat(limits.max_rate_rad_s);
         slew_ends = t_end.simd_lt(h) & t_end.simd_ge(F64v::splat(rk45::MIN_STEP_S));
         h = slew_ends.select(t_end, h);
@@ -86,11 +87,6 @@ pub(super) fn advance<A: DensityModel>(
         t: t1,
         accepted,
     }
-}
-
-/// A rate limit without an acceleration limit: the slew is linear in time, flown exactly.
-fn exact_slew(limits: BankLimits) -> bool {
-    limits.max_rate_rad_s > 0.0 && limits.max_accel_rad_s2 <= 0.0
 }
 
 /// (cos, sin) of the bank at the step's start and at the stages k2..k6 of a Dormand-Prince
