@@ -45,7 +45,7 @@ fn fail(json: bool, e: &cli::CliError) -> ExitCode {
 /// The right-hand side of the last `--set FIELD=VALUE` (or `--set=FIELD=VALUE`) for `field`.
 fn set_value(field: &str) -> Option<String> {
     let args: Vec<String> = std::env::args().collect();
-    let mut pairs = vec![];
+    let mut last = None;
     for (i, a) in args.iter().enumerate() {
         let kv = match a.strip_prefix("--set=") {
             Some(kv) => Some(kv),
@@ -53,14 +53,12 @@ fn set_value(field: &str) -> Option<String> {
             None => None,
         };
         if let Some((k, v)) = kv.and_then(|kv| kv.split_once('=')) {
-            pairs.push((k.trim().to_string(), v.trim().to_string()));
+            if k.trim() == field {
+                last = Some(v.trim().to_string());
+            }
         }
     }
-    pairs
-        .into_iter()
-        .rev()
-        .find(|(k, _)| k == field)
-        .map(|(_, v)| v)
+    last
 }
 
 /// Rust ignores SIGPIPE, so a write to a closed pipe (`aerocap scenario | head -3`) fails

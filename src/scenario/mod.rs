@@ -19,7 +19,9 @@ pub use load::{
     scenario_from_table, DEFAULT_SCENARIO_TOML,
 };
 pub use mode::{GuidanceMode, MODE_BANK_SCHEDULE, MODE_CONSTANT_BANK};
-pub use user_keys::{actuator_step_unused, law_table_of, LawsFlown, SHALLOWEST_ENTRY_FPA_DEG};
+pub use user_keys::{
+    actuator_step_unused, law_table_of, LawsFlown, ACTUATOR_STEP_KEY, SHALLOWEST_ENTRY_FPA_DEG,
+};
 pub use validate::validate;
 
 use serde::{Deserialize, Serialize};

@@ -146,8 +146,8 @@ impl UserKeys {
         layered: &toml::Table,
     ) -> Result<(), ScenarioError> {
         for (law, table) in &s.guidance.laws {
-            let key = format!("guidance.{law}.predictor.actuator_step_s");
-            let rest = ["predictor", "actuator_step_s"];
+            let key = format!("guidance.{law}.{ACTUATOR_STEP_KEY}");
+            let rest: Vec<&str> = ACTUATOR_STEP_KEY.split('.').collect();
             let default = layered
                 .get("guidance")
                 .and_then(|g| g.get(law.as_str()))
@@ -236,6 +236,9 @@ pub fn law_table_of<'a>(s: &Scenario, key: &'a str) -> Option<&'a str> {
         _ => None,
     }
 }
+
+/// A law table's key that caps the predictor's steps while the bank slews.
+pub const ACTUATOR_STEP_KEY: &str = "predictor.actuator_step_s";
 
 /// Why a law's `predictor.actuator_step_s` (its table `law_table`) has no effect on this
 /// vehicle, or None where it caps the predictor's steps while the bank slews: an ideal

@@ -12,18 +12,17 @@ use crate::guidance::law::GuidanceLaw;
 use crate::guidance::registry::{self, LawContext, LawEntry};
 use crate::guidance::similarity::{DeriveInputs, EstimatorCadence, NominalFacts, Side};
 
+use crate::orbit::Elements;
+use crate::scenario::{Scenario, ScenarioError, ACTUATOR_STEP_KEY};
+use glam::DVec3;
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex};
+
 /// A law table without `guidance_min_g_load` (every shipped law has one): the laws' data
 /// files' 0.1 g.
 const GUIDANCE_MIN_G_LOAD_FALLBACK: f64 = 0.1;
 /// ... without its guidance pass period: the laws' data files' 1 Hz, s.
 const ESTIMATOR_PERIOD_FALLBACK_S: f64 = 1.0;
-/// The predictor key that caps steps while the bank slews (derived only where it acts).
-const ACTUATOR_STEP_KEY: &str = "predictor.actuator_step_s";
-use crate::orbit::Elements;
-use crate::scenario::{Scenario, ScenarioError};
-use glam::DVec3;
-use std::collections::BTreeMap;
-use std::sync::{Arc, Mutex};
 
 /// Whether `key` of the law table is written "auto"
 /// (a dotted key reads a sub-table: `predictor.max_time_s`).
