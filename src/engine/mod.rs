@@ -25,7 +25,7 @@ mod pass;
 mod record;
 mod summary;
 
-pub use batch::{run_batch, run_batch_observed, run_batch_with_stats, BatchStats};
+pub use batch::{resolve_threads, run_batch, run_batch_observed, run_batch_with_stats, BatchStats};
 pub use case::{BankProgram, CaseSpec, DensityStep, GaussMarkov, NavigationErrors};
 pub use chunk::GROUPS_PER_CHUNK;
 pub use config::{AdaptiveTruth, Coast, RunConfig, TargetPlane, TruthIntegrator, G0_M_S2};

@@ -429,6 +429,37 @@ fn miss_text(label: &str, summary: &Summary) -> String {
     )
 }
 
+/// The verdicts of the candidate banks `xs`, in their order, each checked on its own
+/// thread (its flights on that thread alone: a verdict does not depend on threads). The
+/// scan reads them in order and stops where a one-at-a-time scan would: a wave costs at
+/// most `xs.len() - 1` checks the scan did not need, and divides its wall time by the
+/// threads.
+#[allow(clippy::too_many_arguments)]
+fn check_wave(
+    entry: &LawEntry,
+    s: &Scenario,
+    cfg: &RunConfig,
+    table: &toml::Table,
+    derived: &Derived,
+    spec: &ReserveSpec,
+    xs: &[f64],
+) -> Vec<Result<Verdict, SetupError>> {
+    let one = RunConfig {
+        threads: 1,
+        ..cfg.clone()
+    };
+    let c = |x: f64| check(entry, s, &one, table, derived, spec, x);
+    if xs.len() == 1 {
+        return vec![c(xs[0])];
+    }
+    std::thread::scope(|scope| {
+        let jobs: Vec<_> = xs.iter().map(|&x| scope.spawn(move || c(x))).collect();
+        jobs.into_iter()
+            .map(|j| j.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    })
+}
+
 /// The plan bank of `spec` for scenario `s`, the rule's account of it, and the stress
 /// verdict at the bank chosen.
 pub fn search(
@@ -446,28 +477,32 @@ pub fn search(
         ReserveSide::LiftUp => (b, a),
     };
     let towards = (near - far).signum();
-    let c = |x: f64| check(entry, s, cfg, table, derived, spec, x);
     let n = ((near - far).abs() / SCAN_STEP_DEG).round() as usize;
+    let banks: Vec<f64> = (0..=n)
+        .map(|k| (far + towards * SCAN_STEP_DEG * k as f64).clamp(a.min(b), a.max(b)))
+        .collect();
     let mut last_pass: Option<(f64, Verdict)> = None;
     // The first bank of the run of passing banks that `last_pass` ends.
     let mut run_start: Option<f64> = None;
     let mut best: Option<(f64, Verdict)> = None;
     let mut first_fail: Option<(f64, Verdict)> = None;
-    for k in 0..=n {
-        let x = (far + towards * SCAN_STEP_DEG * k as f64).clamp(a.min(b), a.max(b));
-        let v = c(x)?;
-        if best
-            .as_ref()
-            .is_none_or(|(_, bv)| v.matched * bv.cases > bv.matched * v.cases)
-        {
-            best = Some((x, v.clone()));
-        }
-        if v.passes() && first_fail.is_none() {
-            run_start.get_or_insert(x);
-            last_pass = Some((x, v));
-        } else if last_pass.is_some() {
-            first_fail = Some((x, v));
-            break;
+    let wave = crate::engine::resolve_threads(cfg.threads);
+    'scan: for xs in banks.chunks(wave) {
+        for (&x, v) in xs.iter().zip(check_wave(entry, s, cfg, table, derived, spec, xs)) {
+            let v = v?;
+            if best
+                .as_ref()
+                .is_none_or(|(_, bv)| v.matched * bv.cases > bv.matched * v.cases)
+            {
+                best = Some((x, v.clone()));
+            }
+            if v.passes() && first_fail.is_none() {
+                run_start.get_or_insert(x);
+                last_pass = Some((x, v));
+            } else if last_pass.is_some() {
+                first_fail = Some((x, v));
+                break 'scan;
+            }
         }
     }
     let side = match spec.side {
