@@ -561,6 +561,8 @@ pub(crate) fn run_chunk(
     // Closed loop: refill only every `align` steps so that the lanes of a chunk reach their
     // guidance passes, and predict, in the same step.
     let align = law.map_or(1, |l| l.refill_alignment_steps());
+    // Open-loop schedules are read at every step: skipped where the chunk flies none.
+    let schedules = cases.iter().any(|c| c.bank.is_schedule());
     let mut step: u64 = 0;
     loop {
         if step.is_multiple_of(align) {
@@ -596,7 +598,9 @@ pub(crate) fn run_chunk(
         }
         for g in groups.iter_mut() {
             if g.slots.iter().any(Option::is_some) {
-                g.schedule_commands(&ctx, cases);
+                if schedules {
+                    g.schedule_commands(&ctx, cases);
+                }
                 g.step(&ctx, cases, &mut out, counters);
             }
         }
