@@ -488,7 +488,10 @@ pub fn search(
     let mut first_fail: Option<(f64, Verdict)> = None;
     let wave = crate::engine::resolve_threads(cfg.threads);
     'scan: for xs in banks.chunks(wave) {
-        for (&x, v) in xs.iter().zip(check_wave(entry, s, cfg, table, derived, spec, xs)) {
+        for (&x, v) in xs
+            .iter()
+            .zip(check_wave(entry, s, cfg, table, derived, spec, xs))
+        {
             let v = v?;
             if best
                 .as_ref()
