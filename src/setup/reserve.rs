@@ -429,6 +429,40 @@ fn miss_text(label: &str, summary: &Summary) -> String {
     )
 }
 
+/// What a scan has seen, in scan order.
+#[derive(Default)]
+struct Scan {
+    /// The last bank of the first run of passing banks.
+    last_pass: Option<(f64, Verdict)>,
+    /// The first bank of the run of passing banks that `last_pass` ends.
+    run_start: Option<f64>,
+    /// The bank that matched the largest share of its cases.
+    best: Option<(f64, Verdict)>,
+    /// The first bank after that run that fails.
+    first_fail: Option<(f64, Verdict)>,
+}
+
+impl Scan {
+    /// Take the next bank's verdict; true when the scan stops there.
+    fn record(&mut self, x: f64, v: Verdict) -> bool {
+        if self
+            .best
+            .as_ref()
+            .is_none_or(|(_, bv)| v.matched * bv.cases > bv.matched * v.cases)
+        {
+            self.best = Some((x, v.clone()));
+        }
+        if v.passes() && self.first_fail.is_none() {
+            self.run_start.get_or_insert(x);
+            self.last_pass = Some((x, v));
+        } else if self.last_pass.is_some() {
+            self.first_fail = Some((x, v));
+            return true;
+        }
+        false
+    }
+}
+
 /// The verdicts of the candidate banks `xs`, in their order, each checked on its own
 /// thread (its flights on that thread alone: a verdict does not depend on threads). The
 /// scan reads them in order and stops where a one-at-a-time scan would: a wave costs at
@@ -481,33 +515,22 @@ pub fn search(
     let banks: Vec<f64> = (0..=n)
         .map(|k| (far + towards * SCAN_STEP_DEG * k as f64).clamp(a.min(b), a.max(b)))
         .collect();
-    let mut last_pass: Option<(f64, Verdict)> = None;
-    // The first bank of the run of passing banks that `last_pass` ends.
-    let mut run_start: Option<f64> = None;
-    let mut best: Option<(f64, Verdict)> = None;
-    let mut first_fail: Option<(f64, Verdict)> = None;
+    let mut scan = Scan::default();
     let wave = crate::engine::resolve_threads(cfg.threads);
     'scan: for xs in banks.chunks(wave) {
-        for (&x, v) in xs
-            .iter()
-            .zip(check_wave(entry, s, cfg, table, derived, spec, xs))
-        {
-            let v = v?;
-            if best
-                .as_ref()
-                .is_none_or(|(_, bv)| v.matched * bv.cases > bv.matched * v.cases)
-            {
-                best = Some((x, v.clone()));
-            }
-            if v.passes() && first_fail.is_none() {
-                run_start.get_or_insert(x);
-                last_pass = Some((x, v));
-            } else if last_pass.is_some() {
-                first_fail = Some((x, v));
+        let verdicts = check_wave(entry, s, cfg, table, derived, spec, xs);
+        for (&x, v) in xs.iter().zip(verdicts) {
+            if scan.record(x, v?) {
                 break 'scan;
             }
         }
     }
+    let Scan {
+        last_pass,
+        run_start,
+        best,
+        first_fail,
+    } = scan;
     let side = match spec.side {
         ReserveSide::LiftDown => "lift-down",
         ReserveSide::LiftUp => "lift-up",
