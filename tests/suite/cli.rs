@@ -494,6 +494,36 @@ fn cli_a_law_without_its_stress_reserve_is_cautioned_before_it_flies() {
 }
 
 #[test]
+fn invariance_derived_values_whatever_threads() {
+    // Setup's plan-bank scan checks its candidates in waves of one per thread and reads the
+    // verdicts in scan order: the derived values and their account are the one-thread
+    // scan's whatever the thread count (FNPAG's default stops at 145 deg, the eleventh bank:
+    // inside a wave of 2 and of 3).
+    let derived = |threads: &str| {
+        let o = aerocap(&[
+            "scenario",
+            "--set",
+            "guidance.mode=fnpag",
+            "--set",
+            &format!("sim.threads={threads}"),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = String::from_utf8(o.stdout).unwrap();
+        let block: Vec<String> = text
+            .lines()
+            .skip_while(|l| !l.starts_with("# Derived at setup"))
+            .take_while(|l| l.starts_with('#'))
+            .map(String::from)
+            .collect();
+        assert!(block.iter().any(|l| l.contains("sigma_d_deg = ")), "{text}");
+        block
+    };
+    let one = derived("1");
+    assert_eq!(derived("2"), one);
+    assert_eq!(derived("3"), one);
+}
+
+#[test]
 fn invariance_scenario_printed_derived_values_fly_the_same_case() {
     // `aerocap scenario` prints each derived value as a scenario writes it (a word where the
     // key takes words: energy_management = "cruise", not its metadata's 1; a period as the
