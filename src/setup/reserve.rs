@@ -468,7 +468,6 @@ impl Scan {
 /// scan reads them in order and stops where a one-at-a-time scan would: a wave costs at
 /// most `xs.len() - 1` checks the scan did not need, and divides its wall time by the
 /// threads.
-#[allow(clippy::too_many_arguments)]
 fn check_wave(
     entry: &LawEntry,
     s: &Scenario,

@@ -497,8 +497,9 @@ fn cli_a_law_without_its_stress_reserve_is_cautioned_before_it_flies() {
 fn invariance_derived_values_whatever_threads() {
     // Setup's plan-bank scan checks its candidates in waves of one per thread and reads the
     // verdicts in scan order: the derived values and their account are the one-thread
-    // scan's whatever the thread count (FNPAG's default stops at 145 deg, the eleventh bank:
-    // inside a wave of 2 and of 3).
+    // scan's whatever the thread count (FNPAG's default stops at 145 deg, the twelfth bank:
+    // the end of a wave of 2, the second of a wave of 5, whose last three checks are not
+    // read).
     let derived = |threads: &str| {
         let o = aerocap(&[
             "scenario",
@@ -520,7 +521,7 @@ fn invariance_derived_values_whatever_threads() {
     };
     let one = derived("1");
     assert_eq!(derived("2"), one);
-    assert_eq!(derived("3"), one);
+    assert_eq!(derived("5"), one);
 }
 
 #[test]
