@@ -94,6 +94,9 @@ pub struct Mission {
     pub scenario: Scenario,
     /// The theoretical corridor within the limits, deg (steep, shallow).
     pub corridor: (f64, f64),
+    /// The same mission as `aerocap` arguments, aimed at the corridor centre (printed with
+    /// `AEROCAP_MISSIONS_CLI=1`, so that a mission can be flown from the command line).
+    pub cli: String,
 }
 
 fn sets(planet: &str, ld: f64, beta: f64, v: f64, apo: f64, peri: f64, band: f64) -> Vec<String> {
@@ -154,10 +157,23 @@ pub fn generate(seed: u64, n: usize) -> (Vec<Mission>, Vec<String>) {
             continue;
         }
         s.entry.flight_path_angle_deg = 0.5 * (lo + hi);
+        let file = match planet {
+            "mars" => String::new(),
+            p => format!("--scenario data/scenarios/{p}_reference.toml "),
+        };
+        let mut keys = sets(planet, ld, beta, v, apo, peri, band);
+        keys.push(format!("entry.flight_path_angle_deg={}", 0.5 * (lo + hi)));
+        let cli = file
+            + &keys
+                .iter()
+                .map(|k| format!("--set {k}"))
+                .collect::<Vec<_>>()
+                .join(" ");
         kept.push(Mission {
             name,
             scenario: s,
             corridor: (lo, hi),
+            cli,
         });
     }
     (kept, rejected)
@@ -323,13 +339,19 @@ fn validation_missions_full() {
         println!("  infeasible: {r}");
     }
     // AEROCAP_MISSIONS=<text>: fly only the missions whose name contains it (a look at one
-    // planet; the acceptance is the whole set).
+    // planet; the acceptance is the whole set); AEROCAP_MISSIONS_CLI=1: print each flown
+    // mission's command-line arguments first.
     let only = std::env::var("AEROCAP_MISSIONS").unwrap_or_default();
     let flown: Vec<Mission> = kept
         .iter()
         .filter(|m| m.name.contains(&only))
         .cloned()
         .collect();
+    if std::env::var_os("AEROCAP_MISSIONS_CLI").is_some() {
+        for m in &flown {
+            println!("{}: aerocap simulate {}", m.name, m.cli);
+        }
+    }
     let failures = accept(&flown, 1000, RateCheck::Point);
     assert_eq!(kept.len(), MISSIONS);
     assert!(
