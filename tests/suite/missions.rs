@@ -139,8 +139,8 @@ pub fn generate(seed: u64, n: usize) -> (Vec<Mission>, Vec<String>) {
         let band = band_km(s.planet.mu_km3_s2, s.planet.radius_km, peri, apo);
         let name =
             format!("{planet} L/D {ld:.2} beta {beta:.0} {v:.2} km/s -> {apo:.0} km +-{band:.0}");
-        let mut s = parse_with_overrides(Some(base), &sets(planet, ld, beta, v, apo, peri, band))
-            .expect("mission scenario");
+        let mut keys = sets(planet, ld, beta, v, apo, peri, band);
+        let mut s = parse_with_overrides(Some(base), &keys).expect("mission scenario");
         let t = theoretical(&s, &[v], -89.0, -0.5, 0.001)
             .expect("corridor")
             .remove(0);
@@ -161,8 +161,10 @@ pub fn generate(seed: u64, n: usize) -> (Vec<Mission>, Vec<String>) {
             "mars" => String::new(),
             p => format!("--scenario data/scenarios/{p}_reference.toml "),
         };
-        let mut keys = sets(planet, ld, beta, v, apo, peri, band);
-        keys.push(format!("entry.flight_path_angle_deg={}", 0.5 * (lo + hi)));
+        keys.push(format!(
+            "entry.flight_path_angle_deg={}",
+            s.entry.flight_path_angle_deg
+        ));
         let cli = file
             + &keys
                 .iter()
