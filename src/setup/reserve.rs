@@ -14,11 +14,14 @@
 //! leg has halved (with the error still to come there), and each delivery and vehicle
 //! dispersion of `[dispersions]` alone at its 3-sigma (or uniform) extreme on either side
 //! (entry speed and flight-path angle, density bias, L/D and ballistic coefficient, which move
-//! the switch). The plan bank is the one closest to the limit the plan approaches
-//! (`ReserveSpec::side`) for which every stress case still matches the target: candidates are
-//! scanned from the far end of `ReserveSpec::range_deg` in [`SCAN_STEP_DEG`] steps up to the
-//! first that fails, and the plan bank is [`EDGE_BACKOFF_DEG`] back from the last that passed
-//! (no further back than the first bank of that passing run).
+//! the switch), and each density step combined with each of those, both at 3 sigma / sqrt 2
+//! (a Monte Carlo case combines them). The plan bank is the one closest to the limit the plan
+//! approaches (`ReserveSpec::side`) for which every stress case still matches the target:
+//! candidates are scanned from the far end of `ReserveSpec::range_deg` in [`SCAN_STEP_DEG`]
+//! steps up to the first that fails after a passing run (a run narrower than the backoff
+//! between failing banks, a stripe, is passed over), and the plan bank is
+//! [`EDGE_BACKOFF_DEG`] back from the last that passed (no further back than the first bank
+//! of that passing run).
 
 use super::case_from_scenario;
 use super::derive::build;
@@ -36,7 +39,7 @@ use std::sync::{Arc, Mutex};
 /// The scan's step, deg.
 pub const SCAN_STEP_DEG: f64 = 5.0;
 /// The plan bank keeps this far back from the last bank of the scan that passed, deg: the
-/// stresses are one dispersion at a time, a Monte Carlo case combines them; near full lift
+/// stresses are one or two dispersions at a time, a Monte Carlo case combines all; near full lift
 /// down the edge can be a cliff (the thesis vehicle's apoapsis jumps by 27,000 km between
 /// 145.9 and 146.0 deg), and with a law's cycles the pass / fail pattern can be striped.
 /// Two scan steps: one step back left 0.4 % of the thesis vehicle's FNPAG Monte Carlo cases
@@ -177,29 +180,45 @@ fn stresses(
 ) -> Vec<(String, CaseSpec)> {
     let nominal = case_from_scenario(s, cfg, false);
     let mut out = vec![("nominal".to_string(), nominal.clone())];
+    let mut steps = Vec::new();
     if let Some(leg) = exit_leg(rows, t_switch_s) {
         for (row, ahead) in std::iter::once(leg.switch).chain(leg.later) {
             let eps = density_uncertainty(s, cfg, ahead, row.altitude_km);
-            if eps <= 0.0 {
-                continue;
-            }
-            for f in [1.0 - eps, 1.0 + eps] {
-                let mut c = nominal.clone();
-                c.density_step = Some(DensityStep {
-                    after_s: row.time_s,
-                    factor: f,
-                });
-                out.push((format!("density x{f:.3} from {:.0} s", row.time_s), c));
+            if eps > 0.0 {
+                steps.push((row.time_s, eps));
             }
         }
     }
-    entry_stresses(s, cfg, &mut out);
-    factor_stresses(s, &nominal, &mut out);
+    let stepped = |c: &CaseSpec, label: &str, after_s: f64, f: f64| {
+        let mut c = c.clone();
+        c.density_step = Some(DensityStep { after_s, factor: f });
+        (format!("{label}density x{f:.3} from {after_s:.0} s"), c)
+    };
+    for &(after_s, eps) in &steps {
+        for f in [1.0 - eps, 1.0 + eps] {
+            out.push(stepped(&nominal, "", after_s, f));
+        }
+    }
+    entry_stresses(s, cfg, 1.0, &mut out);
+    factor_stresses(s, &nominal, 1.0, &mut out);
+    // A Monte Carlo case combines them: each density step with each delivery and vehicle
+    // stress, both at the diagonal of their joint 3-sigma circle (each / sqrt 2).
+    let mut singles = Vec::new();
+    entry_stresses(s, cfg, std::f64::consts::FRAC_1_SQRT_2, &mut singles);
+    factor_stresses(s, &nominal, std::f64::consts::FRAC_1_SQRT_2, &mut singles);
+    for &(after_s, eps) in &steps {
+        let e = eps * std::f64::consts::FRAC_1_SQRT_2;
+        for f in [1.0 - e, 1.0 + e] {
+            for (label, c) in &singles {
+                out.push(stepped(c, &format!("{label}, "), after_s, f));
+            }
+        }
+    }
     out
 }
 
 /// The entry-angle and entry-speed errors at their stress levels, each sign.
-fn entry_stresses(s: &Scenario, cfg: &RunConfig, out: &mut Vec<(String, CaseSpec)>) {
+fn entry_stresses(s: &Scenario, cfg: &RunConfig, scale: f64, out: &mut Vec<(String, CaseSpec)>) {
     let d = &s.dispersions;
     let mut entry = |name: &str, dx: f64, apply: &dyn Fn(&mut Scenario, f64)| {
         for sign in [-1.0, 1.0] {
@@ -211,21 +230,23 @@ fn entry_stresses(s: &Scenario, cfg: &RunConfig, out: &mut Vec<(String, CaseSpec
             ));
         }
     };
-    let fpa = level(
-        d.flight_path_angle_distribution,
-        d.flight_path_angle_sigma_deg,
-        d.flight_path_angle_half_width_deg,
-    );
+    let fpa = scale
+        * level(
+            d.flight_path_angle_distribution,
+            d.flight_path_angle_sigma_deg,
+            d.flight_path_angle_half_width_deg,
+        );
     if fpa > 0.0 {
         entry("flight-path angle (deg)", fpa, &|t, x| {
             t.entry.flight_path_angle_deg += x
         });
     }
-    let speed = level(
-        d.entry_speed_distribution,
-        d.entry_speed_sigma_km_s,
-        d.entry_speed_half_width_km_s,
-    );
+    let speed = scale
+        * level(
+            d.entry_speed_distribution,
+            d.entry_speed_sigma_km_s,
+            d.entry_speed_half_width_km_s,
+        );
     let v_infinity = match d.entry_speed_at {
         SpeedDispersedAt::VInfinity => s.entry.v_infinity_km_s,
         SpeedDispersedAt::Interface => None,
@@ -251,7 +272,12 @@ fn entry_stresses(s: &Scenario, cfg: &RunConfig, out: &mut Vec<(String, CaseSpec
 }
 
 /// The density-bias, L/D and ballistic-coefficient factors at their stress levels.
-fn factor_stresses(s: &Scenario, nominal: &CaseSpec, out: &mut Vec<(String, CaseSpec)>) {
+fn factor_stresses(
+    s: &Scenario,
+    nominal: &CaseSpec,
+    scale: f64,
+    out: &mut Vec<(String, CaseSpec)>,
+) {
     let d = &s.dispersions;
     let factors = [
         (
@@ -280,6 +306,7 @@ fn factor_stresses(s: &Scenario, nominal: &CaseSpec, out: &mut Vec<(String, Case
         ),
     ];
     for (k, (name, x)) in factors.into_iter().enumerate() {
+        let x = scale * x;
         if x <= 0.0 {
             continue;
         }
@@ -432,7 +459,7 @@ fn miss_text(label: &str, summary: &Summary) -> String {
 /// What a scan has seen, in scan order.
 #[derive(Default)]
 struct Scan {
-    /// The last bank of the first run of passing banks.
+    /// The last bank of the first run of passing banks that is not a stripe.
     last_pass: Option<(f64, Verdict)>,
     /// The first bank of the run of passing banks that `last_pass` ends.
     run_start: Option<f64>,
@@ -440,10 +467,24 @@ struct Scan {
     best: Option<(f64, Verdict)>,
     /// The first bank after that run that fails.
     first_fail: Option<(f64, Verdict)>,
+    /// A bank before the current run failed.
+    failed_before: bool,
+    /// The first stripe passed over: the plan's run when no other run passes.
+    stripe: Option<Stripe>,
+}
+
+/// A passing run the scan went on past: its last pass, its start and the failing bank after.
+struct Stripe {
+    last_pass: (f64, Verdict),
+    run_start: f64,
+    first_fail: (f64, Verdict),
 }
 
 impl Scan {
-    /// Take the next bank's verdict; true when the scan stops there.
+    /// Take the next bank's verdict; true when the scan stops there. A run of passing banks
+    /// with failing banks on both sides and narrower than [`EDGE_BACKOFF_DEG`] is a stripe
+    /// (every bank of it within the backoff of a failing one on either side: no margin
+    /// inside it): the scan goes on past it.
     fn record(&mut self, x: f64, v: Verdict) -> bool {
         if self
             .best
@@ -455,11 +496,36 @@ impl Scan {
         if v.passes() && self.first_fail.is_none() {
             self.run_start.get_or_insert(x);
             self.last_pass = Some((x, v));
-        } else if self.last_pass.is_some() {
+        } else if let Some((last, _)) = &self.last_pass {
+            let start = self.run_start.unwrap_or(*last);
+            if self.failed_before && (last - start).abs() < EDGE_BACKOFF_DEG {
+                let run = (self.last_pass.take(), self.run_start.take());
+                if let (None, (Some(last_pass), Some(run_start))) = (&self.stripe, run) {
+                    self.stripe = Some(Stripe {
+                        last_pass,
+                        run_start,
+                        first_fail: (x, v),
+                    });
+                }
+                return false;
+            }
             self.first_fail = Some((x, v));
             return true;
+        } else {
+            self.failed_before = true;
         }
         false
+    }
+
+    /// The scan's run: the first that is not a stripe, else the first stripe.
+    fn run(&mut self) {
+        if self.last_pass.is_none() {
+            if let Some(st) = self.stripe.take() {
+                self.last_pass = Some(st.last_pass);
+                self.run_start = Some(st.run_start);
+                self.first_fail = Some(st.first_fail);
+            }
+        }
     }
 }
 
@@ -524,11 +590,13 @@ pub fn search(
             }
         }
     }
+    scan.run();
     let Scan {
         last_pass,
         run_start,
         best,
         first_fail,
+        ..
     } = scan;
     let side = match spec.side {
         ReserveSide::LiftDown => "lift-down",
@@ -573,4 +641,58 @@ pub fn search(
         ),
         verdict,
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn verdict(pass: bool) -> Verdict {
+        Verdict {
+            matched: if pass { 55 } else { 54 },
+            cases: 55,
+            first_miss: (!pass).then(|| "a stress".to_string()),
+            switch_s: Some(100.0),
+            stresses_flown: true,
+        }
+    }
+
+    /// Scan `pattern` from 90 deg down in 5 deg steps; (last pass, run start, first fail).
+    fn scan(pattern: &[bool]) -> (Option<f64>, Option<f64>, Option<f64>) {
+        let mut s = Scan::default();
+        for (k, &p) in pattern.iter().enumerate() {
+            if s.record(90.0 - 5.0 * k as f64, verdict(p)) {
+                break;
+            }
+        }
+        s.run();
+        (
+            s.last_pass.map(|(x, _)| x),
+            s.run_start,
+            s.first_fail.map(|(x, _)| x),
+        )
+    }
+
+    /// A passing run between failing banks narrower than the backoff is passed over (the
+    /// Venus L/D 1.03 mission's PredGuid scan: 90 fails, 85 passes, 80 fails, 75..45 pass);
+    /// a run from the far end is not a stripe however narrow; with stripes alone the first
+    /// is the plan's run.
+    #[test]
+    fn the_scan_passes_over_stripes() {
+        let (t, f) = (true, false);
+        assert_eq!(
+            scan(&[f, t, f, t, t, t, t, t, t, t, f]),
+            (Some(45.0), Some(75.0), Some(40.0))
+        );
+        assert_eq!(scan(&[t, f, t, t, t]), (Some(90.0), Some(90.0), Some(85.0)));
+        assert_eq!(
+            scan(&[f, t, f, f, t, f]),
+            (Some(85.0), Some(85.0), Some(80.0))
+        );
+        // A run as wide as the backoff (three banks: 10 deg) is a run.
+        assert_eq!(
+            scan(&[f, t, t, t, f, t, t, t, t]),
+            (Some(75.0), Some(85.0), Some(70.0))
+        );
+    }
 }

@@ -70,7 +70,11 @@ fn validation_venus_atmosphere_is_the_venus_gram_table() {
 /// within 3e-6 relative; again with the Encke coast (8 steps) where first order does not
 /// fit the band (Uranus and Neptune, 64 and 32 RK4 steps before): Uranus's apoapsis moved
 /// 61 km, Neptune's 76 km, inside their 400-440 km miss tolerances; heat flux and g within
-/// 3e-6 relative.
+/// 3e-6 relative; again when setup's stress flights began to combine each density step with
+/// each delivery and vehicle stress and its scan to pass over stripes (FNPAG's derived
+/// sigma_d: Venus 95 -> 125 deg, Uranus 90 -> 105 deg; the other references' pins held):
+/// Venus 2,000.3 -> 1,999.0 km, 205.7 -> 202.4 W/cm^2, 5.27 -> 4.59 g; Uranus 499,832 ->
+/// 500,074 km, 786.9 -> 773.1 W/cm^2, 5.96 -> 5.42 g.
 fn reference_case(name: &str, text: &str, pinned: (f64, f64, f64)) {
     let s = parse_with_overrides(Some(text), &[]).unwrap();
     let out = run(&s, false).summary;
@@ -106,7 +110,7 @@ fn regression_venus_reference_case_captures_with_fnpag() {
     reference_case(
         "Venus",
         VENUS,
-        (2000.3259350147919, 205.6729443769157, 5.269560984055556),
+        (1999.045843754595, 202.41449513791218, 4.586891419742066),
     );
 }
 
@@ -150,7 +154,7 @@ fn regression_uranus_reference_case_captures_with_fnpag() {
     reference_case(
         "Uranus",
         URANUS,
-        (499831.81720524014, 786.8876296728453, 5.958571107725928),
+        (500073.98278583516, 773.0634105025398, 5.422211098407199),
     );
 }
 

@@ -69,6 +69,8 @@ pub struct PredGuidLane {
     /// Pass index of the next phase check, and the last check's (time, apoapsis).
     next_check_pass: u64,
     last_check: Option<(f64, f64)>,
+    /// The trend of the last two checks: (the midpoint of their times, km/s of fall).
+    last_trend: Option<(f64, f64)>,
     pass: u64,
     commanding: bool,
     fresh_desired: bool,
@@ -96,6 +98,7 @@ impl PredGuidLane {
             via: Via::Shorter,
             next_check_pass: 0,
             last_check: None,
+            last_trend: None,
             pass: 0,
             commanding: false,
             fresh_desired: false,
@@ -129,11 +132,23 @@ impl PredGuidLane {
         let margin = apoapsis_km - p.target_apoapsis_altitude_km - p.phase_check_tolerance_km;
         let period_s = period as f64 * p.command_period_s;
         let window_s = p.phase_check_lookahead_periods * period_s;
-        if apoapsis_km.is_finite() && rate > 0.0 && margin < rate * window_s {
+        let trend = self
+            .last_check
+            .filter(|&(t0, _)| apoapsis_km.is_finite() && t_s > t0)
+            .map(|(t0, _)| (0.5 * (t0 + t_s), rate));
+        // The fall steepens as the loop banks down: over the window the trend's own change
+        // (between the last two trends) adds r' W^2 / 2.
+        let steepening = match (self.last_trend, trend) {
+            (Some((tm0, r0)), Some((tm1, r1))) if tm1 > tm0 => ((r1 - r0) / (tm1 - tm0)).max(0.0),
+            _ => 0.0,
+        };
+        let fall = rate * window_s + 0.5 * steepening * window_s * window_s;
+        if apoapsis_km.is_finite() && rate > 0.0 && margin < fall {
             next = self.pass;
         }
         if apoapsis_km.is_finite() {
             self.last_check = Some((t_s, apoapsis_km));
+            self.last_trend = trend;
         }
         self.next_check_pass = next;
     }
