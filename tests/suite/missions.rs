@@ -331,7 +331,12 @@ fn validation_missions_subset() {
 #[test]
 #[ignore = "the full acceptance set: minutes; its table is in docs/guidance.md"]
 fn validation_missions_full() {
-    let (kept, rejected) = generate(SEED, MISSIONS);
+    // AEROCAP_MISSIONS_SEED=<n>: another seeded set (vehicles no rule was looked at on).
+    let seed = std::env::var("AEROCAP_MISSIONS_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(SEED);
+    let (kept, rejected) = generate(seed, MISSIONS);
     println!(
         "{} missions kept, {} infeasible:",
         kept.len(),
