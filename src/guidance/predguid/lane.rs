@@ -128,14 +128,11 @@ impl PredGuidLane {
         let p = &self.p;
         let period = p.phase_check_every_passes;
         let mut next = self.pass - 1 + period;
-        let rate = self.check_trend_km_s(t_s, apoapsis_km);
+        let trend = self.check_trend(t_s, apoapsis_km);
+        let rate = trend.map_or(0.0, |(_, r)| r);
         let margin = apoapsis_km - p.target_apoapsis_altitude_km - p.phase_check_tolerance_km;
         let period_s = period as f64 * p.command_period_s;
         let window_s = p.phase_check_lookahead_periods * period_s;
-        let trend = self
-            .last_check
-            .filter(|&(t0, _)| apoapsis_km.is_finite() && t_s > t0)
-            .map(|(t0, _)| (0.5 * (t0 + t_s), rate));
         // The fall steepens as the loop banks down: over the window the trend's own change
         // (between the last two trends) adds r' W^2 / 2.
         let steepening = match (self.last_trend, trend) {
@@ -153,14 +150,20 @@ impl PredGuidLane {
         self.next_check_pass = next;
     }
 
-    /// How fast the phase-check apoapsis falls, km/s (from the last check; 0 when unknown).
-    fn check_trend_km_s(&self, t_s: f64, apoapsis_km: f64) -> f64 {
+    /// How fast the phase-check apoapsis falls since the last check: (the midpoint of the
+    /// two checks' times, km/s); None when unknown.
+    fn check_trend(&self, t_s: f64, apoapsis_km: f64) -> Option<(f64, f64)> {
         match self.last_check {
             Some((t0, a0)) if apoapsis_km.is_finite() && t_s > t0 => {
-                (a0 - apoapsis_km) / (t_s - t0)
+                Some((0.5 * (t0 + t_s), (a0 - apoapsis_km) / (t_s - t0)))
             }
-            _ => 0.0,
+            _ => None,
         }
+    }
+
+    /// The fall rate of [`Self::check_trend`], km/s (0 when unknown).
+    fn check_trend_km_s(&self, t_s: f64, apoapsis_km: f64) -> f64 {
+        self.check_trend(t_s, apoapsis_km).map_or(0.0, |(_, r)| r)
     }
 
     /// Lateral control (figure 3.13), before this pass's predictions so that they fly the
